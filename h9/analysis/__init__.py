@@ -1,0 +1,1 @@
+"""Analyses of a LinearSystem: frozen eigen-analysis, multiblade coordinates (MBC), Floquet."""

@@ -1,0 +1,475 @@
+"""Model configuration: typed dataclasses, TOML loading, ``--set`` overrides and validation.
+
+All quantities are SI (m, kg, s, N, Pa, rad/s) unless the field name says otherwise
+(``*_deg`` in degrees, ``*_hz`` in Hz). Every error raised while reading a model is a
+:class:`ConfigError` naming the file and the dotted key, so the CLI can print one line.
+
+This module imports no other h9 module.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+
+class ConfigError(ValueError):
+    """Bad model input. ``str(err)`` is one line: ``FILE: KEY: what is wrong``."""
+
+    def __init__(self, message: str, *, file: str | Path | None = None, key: str | None = None):
+        self.file = str(file) if file is not None else None
+        self.key = key
+        self.detail = message
+        where = ": ".join(p for p in (self.file, key) if p)
+        super().__init__(f"{where}: {message}" if where else message)
+
+
+def _check(kind: str, **extra: Any) -> dict[str, Any]:
+    """Field metadata: ``kind`` is one of positive, nonnegative, any."""
+    return {"check": kind, **extra}
+
+
+def _positive(default: Any = dataclasses.MISSING, doc: str = "") -> Any:
+    return field(default=default, metadata=_check("positive", doc=doc))
+
+
+def _nonneg(default: Any = dataclasses.MISSING, doc: str = "") -> Any:
+    return field(default=default, metadata=_check("nonnegative", doc=doc))
+
+
+def _any(default: Any = dataclasses.MISSING, doc: str = "") -> Any:
+    return field(default=default, metadata=_check("any", doc=doc))
+
+
+# --------------------------------------------------------------------------------------------------
+# Sections
+# --------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BladeConfig:
+    """Elastic blade: a homogeneous rectangular beam along the rotor radius (paper Table 2).
+
+    Positions are radial distances from the rotation axis in m. A hinge or bearing set to
+    ``None`` (left out of the file) is absent; a blade without hinges is clamped at x = 0.
+    """
+
+    length_m: float = _positive(doc="radius of the blade tip from the rotation axis")
+    width_m: float = _positive(doc="chord b")
+    thickness_m: float = _positive(doc="thickness t")
+    youngs_modulus_pa: float = _positive()
+    shear_modulus_pa: float = _positive()
+    density_kg_m3: float = _positive()
+    torsion_factor: float = _positive(doc="Prandtl's factor eta in J = eta b t^3 / 3")
+    root_stiffness_factor: float = _positive(1.0, doc="EA, EI, GJ multiplier for x < root_stiff_end_m")
+    root_stiff_end_m: float = _nonneg(0.0, doc="outer end of the stiffened root")
+    flap_hinge_m: float | None = _nonneg(None, doc="flap hinge (axis skewed by delta3 in the rotor plane)")
+    lag_hinge_m: float | None = _nonneg(None, doc="lag hinge (axis along the rotor axis)")
+    pitch_bearing_m: float | None = _nonneg(None, doc="locked pitch bearing; pitch applies outboard of it")
+    n_elements: int = _positive(32, doc="finite elements along the blade (FEM side)")
+    n_segments: int = _positive(64, doc="rigid segments along the blade (MBS side)")
+    tension: Literal["midpoint", "exact"] = _any(
+        "midpoint",
+        doc="centrifugal tension per element: exact N(x) at the element midpoint (GYRBLAD tables) or "
+        "the exact quadratic N(x) (consistent; no false stiffness on rigid rotations)",
+    )
+
+    @property
+    def area_m2(self) -> float:
+        return self.width_m * self.thickness_m
+
+    @property
+    def mass_per_length_kg_m(self) -> float:
+        return self.density_kg_m3 * self.area_m2
+
+    @property
+    def mass_kg(self) -> float:
+        return self.mass_per_length_kg_m * self.length_m
+
+    @property
+    def inertia_flap_m4(self) -> float:
+        """Area moment about the chord axis, b t^3 / 12 (flapwise bending)."""
+        return self.width_m * self.thickness_m**3 / 12.0
+
+    @property
+    def inertia_lag_m4(self) -> float:
+        """Area moment about the thickness axis, t b^3 / 12 (lagwise bending)."""
+        return self.thickness_m * self.width_m**3 / 12.0
+
+    @property
+    def torsion_constant_m4(self) -> float:
+        """J = eta b t^3 / 3."""
+        return self.torsion_factor * self.width_m * self.thickness_m**3 / 3.0
+
+    def validate(self, file: str | None) -> None:
+        joints = [
+            ("blade.flap_hinge_m", self.flap_hinge_m),
+            ("blade.lag_hinge_m", self.lag_hinge_m),
+            ("blade.pitch_bearing_m", self.pitch_bearing_m),
+        ]
+        last_key, last = None, 0.0
+        for key, x in joints:
+            if x is None:
+                continue
+            if not 0.0 < x < self.length_m:
+                raise ConfigError(
+                    f"must lie inside the blade (0 < x < length_m = {self.length_m:g} m), got {x:g}",
+                    file=file,
+                    key=key,
+                )
+            if x < last:
+                raise ConfigError(
+                    f"must not lie inboard of {last_key} ({last:g} m); order is flap, lag, pitch; got {x:g}",
+                    file=file,
+                    key=key,
+                )
+            last_key, last = key, x
+        if self.root_stiff_end_m >= self.length_m:
+            raise ConfigError(
+                f"must be shorter than the blade ({self.length_m:g} m), got {self.root_stiff_end_m:g}",
+                file=file,
+                key="blade.root_stiff_end_m",
+            )
+
+
+@dataclass(frozen=True)
+class RigidBladeConfig:
+    """Rigid lag-hinged blade for ground-resonance models (Coleman)."""
+
+    mass_kg: float = _positive()
+    first_moment_kg_m: float = _positive(doc="static moment about the lag hinge, S = m r_cg")
+    inertia_kg_m2: float = _positive(doc="moment of inertia about the lag hinge")
+    hinge_offset_m: float = _nonneg(doc="lag hinge distance from the rotation axis")
+    lag_stiffness_nm_rad: float = _nonneg(0.0)
+    lag_damping_nms_rad: float = _nonneg(0.0)
+
+    def validate(self, file: str | None) -> None:
+        if self.first_moment_kg_m**2 > self.mass_kg * self.inertia_kg_m2 * (1 + 1e-12):
+            raise ConfigError(
+                "first moment^2 exceeds mass * inertia (impossible mass distribution)",
+                file=file,
+                key="rigid_blade.first_moment_kg_m",
+            )
+
+
+@dataclass(frozen=True)
+class RotorConfig:
+    """Main rotor: blade count, collective pitch alpha0 and flap-hinge skew delta3."""
+
+    n_blades: int = _positive(5)
+    pitch_deg: float = _any(0.0, doc="alpha0, collective pitch outboard of the pitch bearing")
+    delta3_deg: float = _any(0.0, doc="delta3, flap hinge skew in the rotor plane")
+    azimuth_deg: float = _any(0.0, doc="azimuth of blade 1 at the linearization instant")
+
+    def validate(self, file: str | None) -> None:
+        for key in ("pitch_deg", "delta3_deg"):
+            if abs(getattr(self, key)) >= 90.0:
+                raise ConfigError(f"must lie in (-90, 90) deg, got {getattr(self, key):g}", file=file,
+                                  key=f"rotor.{key}")
+
+
+Vec3 = tuple[float, float, float]
+Vec6 = tuple[float, float, float, float, float, float]
+
+
+@dataclass(frozen=True)
+class FuselageConfig:
+    """Rigid fuselage (everything but the main rotor; paper Table 1). Basic axes: x aft, z up."""
+
+    mass_kg: float = _positive()
+    cg_m: Vec3 = _any()
+    inertia_kg_m2: Vec3 = _positive(doc="about the fuselage CG along the basic axes")
+    free_body_translation_hz: Vec3 = _positive((0.01, 0.02, 0.03), doc="tiny springs at the total CG")
+    free_body_rotation_hz: Vec3 = _positive((0.04, 0.05, 0.06), doc="about the principal axes")
+
+
+@dataclass(frozen=True)
+class SuspensionConfig:
+    """Elastic 6-DOF main-rotor suspension at the lower shaft end, eq. (3): c_i = m_i (2 pi f_s c^_i)^2."""
+
+    kind: Literal["orthotropic", "isotropic"] = _any("orthotropic")
+    factor: float = _positive(1.0, doc="f_s: 1 soft, 10 medium, 100 stiff")
+    point_m: Vec3 = _any((0.0, 0.0, -2.0), doc="suspension point (lower end of the rigid shaft)")
+    orthotropic_hz: Vec6 = _positive((1.0, 2.0, 3.0, 4.0, 5.0, 6.0), doc="u v w alpha beta gamma")
+    isotropic_hz: Vec6 = _positive((2.0, 2.0, 3.0, 4.0, 4.0, 5.0), doc="u v w alpha beta gamma")
+
+    @property
+    def normalised_hz(self) -> Vec6:
+        return self.orthotropic_hz if self.kind == "orthotropic" else self.isotropic_hz
+
+
+@dataclass(frozen=True)
+class TailRotorConfig:
+    """Rigid tail rotor: only its spin enters (its mass is in the fuselage figures)."""
+
+    spinning: bool = _any(True)
+    n_blades: int = _positive(4)
+    diameter_m: float = _positive(2.8)
+    hub_m: Vec3 = _any((11.54, -0.40, -0.30))
+    spin_inertia_kg_m2: float = _positive(102.82)
+    speed_ratio: float = _positive(40.0 / 7.0, doc="tail-rotor speed / main-rotor speed")
+    spin_sign: float = _any(1.0, doc="+1: spin vector along +y, -1: along -y")
+
+    def validate(self, file: str | None) -> None:
+        if self.spin_sign not in (1.0, -1.0):
+            raise ConfigError(f"must be 1 or -1, got {self.spin_sign:g}", file=file, key="tail_rotor.spin_sign")
+
+
+@dataclass(frozen=True)
+class HubSupportConfig:
+    """Hub on an elastic support in the rotor plane (ground-resonance models)."""
+
+    mass_x_kg: float = _positive()
+    mass_y_kg: float = _positive()
+    stiffness_x_n_m: float = _positive()
+    stiffness_y_n_m: float = _positive()
+    damping_x_ns_m: float = _nonneg(0.0)
+    damping_y_ns_m: float = _nonneg(0.0)
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """A whole model file. Which sections are present decides the model:
+
+    * ``[blade]`` (+ ``[rotor]``) alone: blades on a fixed hub (single-blade analyses);
+    * plus ``[fuselage]`` and ``[suspension]`` (+ ``[tail_rotor]``): the free helicopter;
+    * ``[rigid_blade]`` + ``[hub_support]``: a ground-resonance model.
+    """
+
+    name: str = "model"
+    blade: BladeConfig | None = None
+    rigid_blade: RigidBladeConfig | None = None
+    rotor: RotorConfig = field(default_factory=RotorConfig)
+    fuselage: FuselageConfig | None = None
+    suspension: SuspensionConfig | None = None
+    tail_rotor: TailRotorConfig | None = None
+    hub_support: HubSupportConfig | None = None
+    source: str | None = field(default=None, compare=False)
+
+    @property
+    def kind(self) -> Literal["blade", "helicopter", "ground_resonance"]:
+        if self.rigid_blade is not None:
+            return "ground_resonance"
+        if self.fuselage is not None:
+            return "helicopter"
+        return "blade"
+
+    def replace(self, **overrides: Any) -> ModelConfig:
+        """Copy with dotted-key overrides, e.g. ``cfg.replace(**{"rotor.pitch_deg": 30})``."""
+        return apply_overrides(self, overrides)
+
+
+SECTIONS: dict[str, type] = {
+    "blade": BladeConfig,
+    "rigid_blade": RigidBladeConfig,
+    "rotor": RotorConfig,
+    "fuselage": FuselageConfig,
+    "suspension": SuspensionConfig,
+    "tail_rotor": TailRotorConfig,
+    "hub_support": HubSupportConfig,
+}
+
+
+# --------------------------------------------------------------------------------------------------
+# Loading and validation
+# --------------------------------------------------------------------------------------------------
+
+
+def _suggest(name: str, options: typing.Iterable[str]) -> str:
+    close = difflib.get_close_matches(name, list(options), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _type_name(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin is Literal:
+        return " | ".join(repr(a) for a in typing.get_args(tp))
+    if origin is tuple:
+        args = typing.get_args(tp)
+        return f"list of {len(args)} numbers"
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_type_name(a) for a in typing.get_args(tp) if a is not type(None))
+    return getattr(tp, "__name__", str(tp))
+
+
+def _coerce(value: Any, tp: Any, key: str, file: str | None) -> Any:
+    """Check ``value`` against the annotation ``tp``; return it converted (int -> float, list -> tuple)."""
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        return _coerce(value, args[0], key, file)
+    if origin is Literal:
+        if value not in typing.get_args(tp):
+            choices = ", ".join(repr(a) for a in typing.get_args(tp))
+            hint = _suggest(str(value), [str(a) for a in typing.get_args(tp)])
+            raise ConfigError(f"must be one of {choices}, got {value!r}{hint}", file=file, key=key)
+        return value
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, list | tuple) or len(value) != len(args):
+            raise ConfigError(f"must be a {_type_name(tp)}, got {value!r}", file=file, key=key)
+        return tuple(_coerce(v, a, f"{key}[{i}]", file) for i, (v, a) in enumerate(zip(value, args)))
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"must be true or false, got {value!r}", file=file, key=key)
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"must be an integer, got {value!r}", file=file, key=key)
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(f"must be a number, got {value!r}", file=file, key=key)
+        value = float(value)
+        if not math.isfinite(value):
+            raise ConfigError(f"must be finite, got {value}", file=file, key=key)
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"must be a string, got {value!r}", file=file, key=key)
+        return value
+    raise TypeError(f"unsupported annotation {tp!r} for {key}")  # programming error, not user input
+
+
+def _check_sign(value: Any, kind: str, key: str, file: str | None) -> None:
+    values = value if isinstance(value, tuple) else (value,)
+    for v in values:
+        if v is None or isinstance(v, bool | str):
+            continue
+        if kind == "positive" and not v > 0:
+            raise ConfigError(f"must be positive, got {v:g}", file=file, key=key)
+        if kind == "nonnegative" and not v >= 0:
+            raise ConfigError(f"must not be negative, got {v:g}", file=file, key=key)
+
+
+def _build_section(cls: type, data: Any, section: str, file: str | None) -> Any:
+    if not isinstance(data, dict):
+        raise ConfigError(f"must be a table ([{section}]), got {data!r}", file=file, key=section)
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    for name in data:
+        if name not in fields:
+            raise ConfigError(f"unknown key{_suggest(name, fields)}", file=file, key=f"{section}.{name}")
+    kwargs = {}
+    for name, f in fields.items():
+        key = f"{section}.{name}"
+        if name not in data:
+            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+                raise ConfigError("is required but missing", file=file, key=key)
+            continue
+        value = _coerce(data[name], hints[name], key, file)
+        _check_sign(value, f.metadata.get("check", "any"), key, file)
+        kwargs[name] = value
+    obj = cls(**kwargs)
+    if hasattr(obj, "validate"):
+        obj.validate(file)
+    return obj
+
+
+def from_dict(data: dict[str, Any], source: str | None = None) -> ModelConfig:
+    """Build and validate a :class:`ModelConfig` from a TOML-shaped dict."""
+    allowed = set(SECTIONS) | {"name"}
+    for key in data:
+        if key not in allowed:
+            raise ConfigError(f"unknown section or key{_suggest(key, allowed)}", file=source, key=key)
+    name = data.get("name", Path(source).stem if source else "model")
+    if not isinstance(name, str):
+        raise ConfigError(f"must be a string, got {name!r}", file=source, key="name")
+    sections = {s: _build_section(cls, data[s], s, source) for s, cls in SECTIONS.items() if s in data}
+    cfg = ModelConfig(name=name, source=source, **sections)
+    _validate_model(cfg, source)
+    return cfg
+
+
+def _validate_model(cfg: ModelConfig, file: str | None) -> None:
+    if (cfg.blade is None) == (cfg.rigid_blade is None):
+        raise ConfigError("a model needs exactly one of [blade] or [rigid_blade]", file=file, key="blade")
+    if cfg.rigid_blade is not None and cfg.hub_support is None:
+        raise ConfigError("a [rigid_blade] model needs a [hub_support] section", file=file, key="hub_support")
+    if cfg.fuselage is not None and cfg.suspension is None:
+        raise ConfigError("a [fuselage] model needs a [suspension] section", file=file, key="suspension")
+    if cfg.fuselage is None:
+        for s in ("suspension", "tail_rotor"):
+            if getattr(cfg, s) is not None:
+                raise ConfigError(f"[{s}] needs a [fuselage] section", file=file, key=s)
+
+
+def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConfig:
+    """Read a model TOML file, apply dotted-key overrides and validate. Raises :class:`ConfigError`."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError("model file not found", file=path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"TOML syntax error: {err}", file=path) from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(f"not a text file: {err}", file=path) from None
+    if overrides:
+        data = _merge_overrides(data, overrides, str(path))
+    return from_dict(data, source=str(path))
+
+
+def _merge_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str | None) -> dict[str, Any]:
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
+    for dotted, value in overrides.items():
+        parts = dotted.split(".")
+        if len(parts) == 1 and parts[0] == "name":
+            data["name"] = value
+            continue
+        if len(parts) != 2:
+            raise ConfigError("override keys look like section.key", file=source, key=dotted)
+        section, name = parts
+        if section not in SECTIONS:
+            raise ConfigError(f"unknown section{_suggest(section, SECTIONS)}", file=source, key=dotted)
+        if section not in data:
+            if section == "rotor":
+                data["rotor"] = {}
+            else:
+                raise ConfigError(f"this model has no [{section}] section", file=source, key=dotted)
+        data[section][name] = value
+    return data
+
+
+def apply_overrides(cfg: ModelConfig, overrides: dict[str, Any]) -> ModelConfig:
+    """A validated copy of ``cfg`` with dotted-key overrides applied."""
+    return from_dict(_merge_overrides(to_dict(cfg), overrides, cfg.source), source=cfg.source)
+
+
+def to_dict(cfg: ModelConfig) -> dict[str, Any]:
+    """TOML-shaped dict of a configuration (``None`` entries dropped); inverse of :func:`from_dict`."""
+    out: dict[str, Any] = {"name": cfg.name}
+    for s in SECTIONS:
+        sec = getattr(cfg, s)
+        if sec is None:
+            continue
+        out[s] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in dataclasses.asdict(sec).items()
+                  if v is not None}
+    return out
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Parse ``KEY=VALUE`` (VALUE in TOML syntax; a bare word is taken as a string)."""
+    if "=" not in text:
+        raise ConfigError(f"--set expects KEY=VALUE, got {text!r}", key="--set")
+    key, raw = (s.strip() for s in text.split("=", 1))
+    if not key:
+        raise ConfigError(f"--set expects KEY=VALUE, got {text!r}", key="--set")
+    return key, parse_value(raw, key)
+
+
+def parse_value(raw: str, key: str = "--set") -> Any:
+    """One TOML value; bare identifiers (``isotropic``) are accepted as strings."""
+    try:
+        return tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        if raw.replace("_", "").replace("-", "").isalnum() and not raw[:1].isdigit():
+            return raw
+        raise ConfigError(f"value {raw!r} is not valid TOML", key=key) from None

@@ -1,0 +1,1 @@
+"""Exudyn side: kinematic-tree models of blade, rotor and helicopter, and their linearization."""
