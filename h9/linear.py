@@ -1,0 +1,132 @@
+"""LinearSystem: the linearized equations M q'' + D q' + K q = 0 that every analysis shares.
+
+Both model sides (FEM in :mod:`h9.structure`, Exudyn in :mod:`h9.mbs`) produce one. Units: SI
+(q in m or rad, M in kg or kg m^2, D in N s/m, K in N/m).
+
+Per DOF the system carries:
+
+* ``dof_labels``: a unique name, e.g. ``"b2.n17.w"`` (blade 2, node 17, flap displacement),
+  ``"b1.flap_hinge"``, ``"fus.x"``, ``"susp.alpha"``;
+* ``dof_family``: what kind of motion it is, for mode labelling: ``"F"`` flap, ``"L"`` lag,
+  ``"T"`` torsion, ``"S"`` axial (extension), ``"R"`` rigid body / fuselage, ``"U"`` suspension;
+* ``blade_index``: 0 .. n_blades-1 for DOFs measured relative to a rotating blade, -1 for
+  fixed-frame (fuselage, suspension) DOFs. Blade DOFs of equal ``blade_dof`` index are the same
+  physical coordinate on different blades (what the multiblade transform needs);
+* ``dof_position_m``: radial position of the DOF's node along the blade (NaN off the blade).
+
+``omega_rad_s`` is the main-rotor speed and ``blade_azimuths_rad`` the azimuth of every blade at the
+instant the matrices were evaluated (frozen linearization).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+FAMILIES = ("F", "L", "T", "S", "R", "U")
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSystem:
+    """M q'' + D q' + K q = 0 with labelled DOFs (see module docstring)."""
+
+    M: np.ndarray
+    D: np.ndarray
+    K: np.ndarray
+    dof_labels: tuple[str, ...]
+    dof_family: tuple[str, ...]
+    blade_index: np.ndarray
+    blade_dof: np.ndarray
+    dof_position_m: np.ndarray
+    omega_rad_s: float = 0.0
+    blade_azimuths_rad: tuple[float, ...] = ()
+    meta: dict[str, Any] = field(default_factory=dict)
+    at_azimuth: Callable[[float], LinearSystem] | None = field(default=None, repr=False)
+    """Optional: the same model linearized with blade 1 at another azimuth (for Floquet)."""
+
+    def __post_init__(self) -> None:
+        n = self.M.shape[0]
+        for name in ("M", "D", "K"):
+            a = getattr(self, name)
+            if a.shape != (n, n):
+                raise ValueError(f"{name} has shape {a.shape}, expected ({n}, {n})")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"{name} contains NaN or inf")
+        for name in ("dof_labels", "dof_family", "blade_index", "blade_dof", "dof_position_m"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"{name} has {len(getattr(self, name))} entries, expected {n}")
+        bad = set(self.dof_family) - set(FAMILIES)
+        if bad:
+            raise ValueError(f"unknown DOF families {sorted(bad)}; allowed {FAMILIES}")
+        if len(set(self.dof_labels)) != n:
+            raise ValueError("DOF labels are not unique")
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    @property
+    def n_blades(self) -> int:
+        return len(self.blade_azimuths_rad)
+
+    @property
+    def speed_hz(self) -> float:
+        return self.omega_rad_s / (2.0 * np.pi)
+
+    def index(self, label: str) -> int:
+        """Position of the DOF called ``label``."""
+        try:
+            return self.dof_labels.index(label)
+        except ValueError:
+            raise KeyError(f"no DOF labelled {label!r}") from None
+
+    def with_matrices(self, M: np.ndarray, D: np.ndarray, K: np.ndarray, **changes: Any) -> LinearSystem:
+        """Copy with new matrices (same DOFs)."""
+        return replace(self, M=M, D=D, K=K, **changes)
+
+    def state_matrix(self) -> np.ndarray:
+        """First-order form x' = A x with x = [q, q']."""
+        n = self.n_dof
+        Minv_K = np.linalg.solve(self.M, self.K)
+        Minv_D = np.linalg.solve(self.M, self.D)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -Minv_K
+        A[n:, n:] = -Minv_D
+        return A
+
+    def save(self, path: str) -> None:
+        """Write M, D, K and the DOF tables to an ``.npz`` file."""
+        np.savez_compressed(
+            path,
+            M=self.M,
+            D=self.D,
+            K=self.K,
+            dof_labels=np.array(self.dof_labels),
+            dof_family=np.array(self.dof_family),
+            blade_index=self.blade_index,
+            blade_dof=self.blade_dof,
+            dof_position_m=self.dof_position_m,
+            omega_rad_s=self.omega_rad_s,
+            blade_azimuths_rad=np.array(self.blade_azimuths_rad),
+        )
+
+    @classmethod
+    def load(cls, path: str) -> LinearSystem:
+        """Read a system written by :meth:`save`."""
+        d = np.load(path)
+        return cls(
+            M=d["M"],
+            D=d["D"],
+            K=d["K"],
+            dof_labels=tuple(str(s) for s in d["dof_labels"]),
+            dof_family=tuple(str(s) for s in d["dof_family"]),
+            blade_index=d["blade_index"],
+            blade_dof=d["blade_dof"],
+            dof_position_m=d["dof_position_m"],
+            omega_rad_s=float(d["omega_rad_s"]),
+            blade_azimuths_rad=tuple(float(a) for a in d["blade_azimuths_rad"]),
+        )

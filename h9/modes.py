@@ -1,0 +1,228 @@
+"""Complex eigen-solution of a LinearSystem, damping, mode labels and MAC.
+
+Eigenvalues lambda of M q'' + D q' + K q = 0 come from the first-order form. Each conjugate
+pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Reported per mode:
+
+* ``frequency_hz`` = Im(lambda) / 2 pi (damped frequency; 0 for real eigenvalues),
+* ``damping_ratio`` = -Re(lambda) / |lambda| (the paper's "Nat.Dmp."; 0 for a zero eigenvalue),
+* ``label`` such as ``"1.F"``: the family with the largest share of modal kinetic energy
+  (F flap, L lag, T torsion, S axial, R rigid body, U suspension), numbered per family in
+  frequency order as the paper does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from h9.linear import FAMILIES, LinearSystem
+
+ZERO_RAD_S = 1e-3
+"""Eigenvalues with |lambda| below this (rad/s) are zero (rigid-body) eigenvalues."""
+
+LABEL_ORDER = ("F", "L", "T", "S", "R", "U")
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Modes of one LinearSystem, sorted by frequency."""
+
+    eigenvalues: np.ndarray
+    """complex, rad/s, one per mode (Im >= 0)"""
+    shapes: np.ndarray
+    """complex displacement eigenvectors, n_dof x n_modes, unit max-norm"""
+    family_energy: np.ndarray
+    """n_modes x len(FAMILIES): share of modal kinetic energy per DOF family"""
+    labels: tuple[str, ...]
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return np.abs(self.eigenvalues.imag) / (2.0 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        lam = self.eigenvalues
+        mag = np.abs(lam)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            z = np.where(mag > ZERO_RAD_S, -lam.real / np.where(mag > 0, mag, 1.0), 0.0)
+        return z
+
+    def __len__(self) -> int:
+        return len(self.eigenvalues)
+
+    def records(self) -> list[dict]:
+        """One dict per mode: index (1-based), frequency_hz, damping_ratio, label."""
+        return [
+            {"index": i + 1, "frequency_hz": float(f), "damping_ratio": float(z), "label": lab}
+            for i, (f, z, lab) in enumerate(zip(self.frequency_hz, self.damping_ratio, self.labels))
+        ]
+
+    def take(self, idx: np.ndarray | slice) -> Modes:
+        """A subset of the modes (labels kept as they are)."""
+        return Modes(
+            self.eigenvalues[idx],
+            self.shapes[:, idx],
+            self.family_energy[idx],
+            tuple(np.asarray(self.labels, dtype=object)[idx]),
+        )
+
+
+# --------------------------------------------------------------------------------------------------
+# Eigen-solution
+# --------------------------------------------------------------------------------------------------
+
+
+def _state_pencil(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
+    """A x = lambda B x with x = [q, q']: A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]]."""
+    n = sys.n_dof
+    eye = np.eye(n)
+    A = np.block([[np.zeros((n, n)), eye], [-sys.K, -sys.D]])
+    B = np.block([[eye, np.zeros((n, n))], [np.zeros((n, n)), sys.M]])
+    return A, B
+
+
+def eigen_dense(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
+    """All eigenvalues (rad/s) and displacement eigenvectors (n_dof x 2 n_dof)."""
+    A = sys.state_matrix()
+    lam, vec = sla.eig(A, overwrite_a=True, check_finite=False)
+    return lam, vec[: sys.n_dof]
+
+
+def eigen_sparse(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[np.ndarray, np.ndarray]:
+    """The ``2 n_modes`` eigenvalues nearest ``sigma`` (rad/s) by shift-invert (splu + ARPACK)."""
+    n = sys.n_dof
+    eye = sp.identity(n, format="csc")
+    A = sp.bmat([[None, eye], [-sp.csc_matrix(sys.K), -sp.csc_matrix(sys.D)]], format="csc")
+    B = sp.bmat([[eye, None], [None, sp.csc_matrix(sys.M)]], format="csc")
+    lu = spla.splu((A - sigma * B).tocsc())
+    op = spla.LinearOperator(A.shape, matvec=lambda x: lu.solve(B @ x), dtype=float)
+    k = min(2 * n_modes + 2, 2 * n - 2)
+    mu, vec = spla.eigs(op, k=k, which="LM", tol=1e-12, ncv=min(2 * n, max(2 * k + 1, 40)))
+    lam = sigma + 1.0 / mu
+    return lam, vec[:n]
+
+
+def solve(
+    sys: LinearSystem,
+    n_modes: int | None = None,
+    method: Literal["auto", "dense", "sparse"] = "auto",
+    sigma: float = -0.5,
+) -> Modes:
+    """Complex modes of ``sys`` sorted by frequency; the lowest ``n_modes`` if given.
+
+    ``auto`` uses the dense solver for up to 600 DOFs or when all modes are wanted, otherwise
+    sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless).
+    """
+    if method == "auto":
+        method = "dense" if (n_modes is None or sys.n_dof <= 600) else "sparse"
+    if method == "sparse":
+        if n_modes is None:
+            raise ValueError("the sparse solver needs n_modes")
+        lam, vec = eigen_sparse(sys, n_modes, sigma)
+    else:
+        lam, vec = eigen_dense(sys)
+    lam, vec = _one_per_pair(lam, vec)
+    order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
+    lam, vec = lam[order], vec[:, order]
+    if n_modes is not None:
+        lam, vec = lam[:n_modes], vec[:, :n_modes]
+    vec = _separate_degenerate(sys, lam, vec)
+    vec = _normalise(vec)
+    energy = family_energy(sys, vec)
+    return Modes(lam, vec, energy, label_modes(lam, energy))
+
+
+def _one_per_pair(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Keep Im > 0 of complex pairs, every real eigenvalue, and half of the zero cluster."""
+    tol_im = 1e-9 * max(1.0, float(np.max(np.abs(lam))))
+    zero = np.abs(lam) < ZERO_RAD_S
+    real = (np.abs(lam.imag) <= tol_im) & ~zero
+    upper = (lam.imag > tol_im) & ~zero
+    zidx = np.flatnonzero(zero)
+    zidx = zidx[np.argsort(lam[zidx].imag + 1e-3 * lam[zidx].real)][len(zidx) // 2 :]
+    keep = np.concatenate([np.flatnonzero(upper | real), zidx])
+    lam = lam[keep].copy()
+    lam[np.isin(keep, zidx)] = 0.0
+    lam[np.isin(keep, np.flatnonzero(real))] = lam[np.isin(keep, np.flatnonzero(real))].real
+    return lam, vec[:, keep]
+
+
+def _normalise(vec: np.ndarray) -> np.ndarray:
+    """Scale each column so its largest component is real and of modulus 1."""
+    idx = np.argmax(np.abs(vec), axis=0)
+    peak = vec[idx, np.arange(vec.shape[1])]
+    peak = np.where(np.abs(peak) > 0, peak, 1.0)
+    return vec / peak
+
+
+def _separate_degenerate(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray:
+    """Within clusters of equal eigenvalues pick the basis that separates the DOF families best.
+
+    A weighted family-energy matrix sum_f w_f V^H M_ff V is diagonalised against V^H M V; when the
+    cluster spans pure-family motions (a flap and a lag hinge mode at zero speed) this recovers them.
+    """
+    if vec.shape[1] < 2:
+        return vec
+    vec = vec.copy()
+    fam = np.asarray(sys.dof_family)
+    scale = np.maximum(np.abs(lam), ZERO_RAD_S)
+    i = 0
+    while i < len(lam):
+        j = i + 1
+        while j < len(lam) and abs(lam[j] - lam[i]) <= 1e-7 * scale[i]:
+            j += 1
+        if j - i > 1:
+            V = vec[:, i:j]
+            MV = sys.M @ V
+            G = V.conj().T @ MV
+            W = np.zeros_like(G)
+            for w, f in enumerate(FAMILIES, start=1):
+                sel = fam == f
+                if sel.any():
+                    W += w * (V[sel].conj().T @ (sys.M[np.ix_(sel, sel)] @ V[sel]))
+            G = 0.5 * (G + G.conj().T)
+            W = 0.5 * (W + W.conj().T)
+            try:
+                _, C = sla.eigh(W, G)
+                vec[:, i:j] = V @ C
+            except np.linalg.LinAlgError:
+                pass
+        i = j
+    return vec
+
+
+def family_energy(sys: LinearSystem, vec: np.ndarray) -> np.ndarray:
+    """Share of modal kinetic energy x_f^H M_ff x_f per family (rows: modes, columns: FAMILIES)."""
+    fam = np.asarray(sys.dof_family)
+    out = np.zeros((vec.shape[1], len(FAMILIES)))
+    for k, f in enumerate(FAMILIES):
+        sel = fam == f
+        if sel.any():
+            Mf = sys.M[np.ix_(sel, sel)]
+            xf = vec[sel]
+            out[:, k] = np.real(np.einsum("ij,ij->j", xf.conj(), Mf @ xf))
+    total = out.sum(axis=1, keepdims=True)
+    return out / np.where(total > 0, total, 1.0)
+
+
+def label_modes(lam: np.ndarray, energy: np.ndarray) -> tuple[str, ...]:
+    """``k.X``: X the dominant family, k its count in frequency order."""
+    counts = dict.fromkeys(FAMILIES, 0)
+    labels = []
+    for e in energy:
+        f = FAMILIES[int(np.argmax(e))]
+        counts[f] += 1
+        labels.append(f"{counts[f]}.{f}")
+    return tuple(labels)
+
+
+def mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Modal assurance criterion |a_i^H b_j|^2 / (|a_i|^2 |b_j|^2) between the columns of a and b."""
+    num = np.abs(a.conj().T @ b) ** 2
+    den = np.outer(np.sum(np.abs(a) ** 2, axis=0), np.sum(np.abs(b) ** 2, axis=0))
+    return num / np.where(den > 0, den, 1.0)
