@@ -1,0 +1,152 @@
+"""One elastic blade: mesh, assembly of the rotating beam elements, hinges and root clamp.
+
+The blade is clamped at x = 0 on the rotation axis. A hinge is a released rotation about an
+axis a at a node: the node is split into an inboard and an outboard copy that share the
+translations, and the outboard rotation is theta_in + a * beta with the hinge angle beta as a
+new DOF. The flap hinge axis is (sin d3, cos d3, 0) (skewed by delta3 in the rotor plane), the lag
+hinge axis is z. The pitch bearing is locked: it only marks where the pitch alpha0 starts.
+
+All matrices are in the rotating hub frame with the blade along +x. ``BladeMatrices.at(omega)``
+gives M, D = Omega G and K = K0 + Omega^2 K2, which holds exactly for this model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from h9.config import BladeConfig
+from h9.structure.beam import NODE_DOFS, element_matrices
+from h9.structure.sections import breakpoints, centrifugal_tension, section_at
+
+FAMILY_OF = {"u": "S", "v": "L", "w": "F", "rx": "T", "ry": "F", "rz": "L"}
+
+
+def mesh(blade: BladeConfig, n_elements: int | None = None) -> np.ndarray:
+    """Node radii (m): ``n_elements`` elements, spread over the pieces between breakpoints
+    (hinges, bearing, stiff-root end) in proportion to their length, each piece at least one."""
+    n = blade.n_elements if n_elements is None else n_elements
+    pts = breakpoints(blade)
+    lengths = np.diff(pts)
+    if n < len(lengths):
+        raise ValueError(f"n_elements = {n} is fewer than the {len(lengths)} pieces between hinges")
+    counts = np.maximum(1, np.floor(n * lengths / blade.length_m + 1e-9).astype(int))
+    while counts.sum() < n:  # give the rest to the pieces with the longest elements
+        counts[np.argmax(lengths / counts)] += 1
+    while counts.sum() > n:
+        k = np.argmin(np.where(counts > 1, lengths / counts, np.inf))
+        counts[k] -= 1
+    nodes = [np.linspace(a, b, c + 1)[:-1] for a, b, c in zip(pts[:-1], pts[1:], counts)]
+    return np.concatenate([*nodes, [blade.length_m]])
+
+
+@dataclass(frozen=True)
+class BladeMatrices:
+    """Reduced blade matrices (clamp and hinges applied) and DOF tables, Omega-independent parts."""
+
+    M: np.ndarray
+    G: np.ndarray
+    K0: np.ndarray
+    K2: np.ndarray
+    dof_names: tuple[str, ...]
+    dof_family: tuple[str, ...]
+    dof_position_m: np.ndarray
+    node_x: np.ndarray
+
+    def at(self, omega: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, D, K (SI) at rotor speed ``omega`` (rad/s)."""
+        return self.M, omega * self.G, self.K0 + omega**2 * self.K2
+
+
+def blade_matrices(
+    blade: BladeConfig, pitch_deg: float, delta3_deg: float, n_elements: int | None = None
+) -> BladeMatrices:
+    """Assemble the blade of ``blade`` with collective ``pitch_deg`` and flap-hinge skew ``delta3_deg``."""
+    x = mesh(blade, n_elements)
+    d3 = math.radians(delta3_deg)
+    hinges = {}  # node index -> (name, axis)
+    for name, pos, axis in (
+        ("flap_hinge", blade.flap_hinge_m, (math.sin(d3), math.cos(d3), 0.0)),
+        ("lag_hinge", blade.lag_hinge_m, (0.0, 0.0, 1.0)),
+    ):
+        if pos is not None:
+            i = int(np.argmin(np.abs(x - pos)))
+            if i in hinges:
+                raise ValueError("flap and lag hinge fall on the same node; refine the mesh")
+            hinges[i] = (name, np.array(axis))
+
+    # Full DOFs: 6 per node copy; a hinge node has an inboard and an outboard copy.
+    copies: list[tuple[int, str]] = []  # (node, "in"|"out")
+    for i in range(len(x)):
+        copies.append((i, "in"))
+        if i in hinges:
+            copies.append((i, "out"))
+    copy_index = {c: k for k, c in enumerate(copies)}
+    n_full = 6 * len(copies)
+
+    # Reduced DOFs: every DOF of the inboard copies except the clamped root, then hinge angles.
+    names, families, positions = [], [], []
+    col_of: dict[tuple[int, int], int] = {}
+    for i in range(1, len(x)):
+        for d, dof in enumerate(NODE_DOFS):
+            col_of[(i, d)] = len(names)
+            names.append(f"n{i}.{dof}")
+            families.append(FAMILY_OF[dof])
+            positions.append(x[i])
+    hinge_col = {}
+    for i, (name, _) in sorted(hinges.items()):
+        hinge_col[i] = len(names)
+        names.append(name)
+        families.append("F" if name == "flap_hinge" else "L")
+        positions.append(x[i])
+    T = np.zeros((n_full, len(names)))
+    for (i, side), k in copy_index.items():
+        if i == 0:
+            continue  # clamped
+        for d in range(6):
+            T[6 * k + d, col_of[(i, d)]] = 1.0
+        if side == "out":
+            T[6 * k + 3 : 6 * k + 6, hinge_col[i]] = hinges[i][1]
+
+    # Element assembly: element e joins node e (outboard copy if split) and node e + 1 (inboard copy).
+    M = np.zeros((n_full, n_full))
+    G, K0, K2 = np.zeros_like(M), np.zeros_like(M), np.zeros_like(M)
+    for e in range(len(x) - 1):
+        a, b = x[e], x[e + 1]
+        L = b - a
+        sec = section_at(blade, pitch_deg, 0.5 * (a + b))
+        if blade.tension == "midpoint":
+            n_mid = centrifugal_tension(blade, 1.0, 0.5 * (a + b))
+
+            def tension(s: float, n_mid: float = n_mid) -> float:
+                return n_mid
+        else:
+
+            def tension(s: float, a: float = a) -> float:
+                return centrifugal_tension(blade, 1.0, a + s)
+
+        em = element_matrices(L, sec, tension)
+        left = copy_index[(e, "out")] if (e, "out") in copy_index else copy_index[(e, "in")]
+        right = copy_index[(e + 1, "in")]
+        idx = np.r_[6 * left : 6 * left + 6, 6 * right : 6 * right + 6]
+        ix = np.ix_(idx, idx)
+        M[ix] += em.M
+        G[ix] += em.G
+        K0[ix] += em.K0
+        K2[ix] += em.K_omega2 + em.K_N
+
+    def reduce(A: np.ndarray) -> np.ndarray:
+        return T.T @ A @ T
+
+    return BladeMatrices(
+        M=reduce(M),
+        G=reduce(G),
+        K0=reduce(K0),
+        K2=reduce(K2),
+        dof_names=tuple(names),
+        dof_family=tuple(families),
+        dof_position_m=np.array(positions),
+        node_x=x,
+    )
