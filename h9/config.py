@@ -401,11 +401,32 @@ def _validate_model(cfg: ModelConfig, file: str | None) -> None:
                 raise ConfigError(f"[{s}] needs a [fuselage] section", file=file, key=s)
 
 
-def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConfig:
-    """Read a model TOML file, apply dotted-key overrides and validate. Raises :class:`ConfigError`."""
+BUNDLED_MODELS = Path(__file__).parent / "models"
+
+
+def bundled_models() -> list[str]:
+    """Names of the model files shipped with h9 (``h9``, ``blade_articulated`` ...)."""
+    return sorted(p.stem for p in BUNDLED_MODELS.glob("*.toml"))
+
+
+def resolve_model(path: str | Path) -> Path:
+    """A model file path, or the name of a bundled model (``h9``, ``blade_clamped`` ...)."""
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError("model file not found", file=path)
+    if path.is_file():
+        return path
+    bundled = BUNDLED_MODELS / (path.stem + ".toml")
+    if path.parent == Path(".") and bundled.is_file():
+        return bundled
+    hint = _suggest(path.stem, bundled_models())
+    raise ConfigError(f"model file not found{hint}; bundled models: {', '.join(bundled_models())}", file=path)
+
+
+def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConfig:
+    """Read a model TOML file (or bundled model name), apply dotted-key overrides and validate.
+
+    Raises :class:`ConfigError`.
+    """
+    path = resolve_model(path)
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as err:

@@ -1,0 +1,145 @@
+"""The ``h9`` command line: ``h9 modes | compare | campbell | mode-shape | flap``.
+
+Every subcommand is a thin layer over the Python API. Bad input (configuration, arguments) prints one
+line ``h9: error: ...`` to stderr and exits with 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+from h9 import __version__, config
+from h9.analysis import ANALYSES
+from h9.build import METHODS
+
+
+class UsageError(Exception):
+    """Bad command-line input; reported as one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def _overrides(pairs: Sequence[str] | None) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for text in pairs or ():
+        key, value = config.parse_override(text)
+        out[key] = value
+    return out
+
+
+def _add_model_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("model", help="model TOML file, or a bundled model name (h9, blade_articulated, blade_clamped)")
+    p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+                   help="frozen (the paper's), mbc (multiblade coordinates) or floquet")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
+
+
+# --------------------------------------------------------------------------------------------------
+# h9 modes
+# --------------------------------------------------------------------------------------------------
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    from h9.analysis import analyse
+    from h9.build import linear_system
+
+    if args.speed < 0:
+        raise UsageError(f"--speed must be >= 0 Hz, got {args.speed:g}")
+    if args.n is not None and args.n < 1:
+        raise UsageError(f"--n must be a positive integer, got {args.n}")
+    cfg = config.load(args.model, _overrides(args.set))
+    modes = analyse(linear_system(cfg, args.speed, args.method), args.analysis, n_modes=args.n)
+    records = modes.records()
+    if args.format == "json":
+        doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
+               "speed_hz": args.speed, "modes": records}
+        print(json.dumps(doc, indent=1))
+    elif args.format == "csv":
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=["index", "frequency_hz", "damping_ratio", "label"], lineterminator="\n")
+        w.writeheader()
+        w.writerows(records)
+        print(buf.getvalue(), end="")
+    else:
+        print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
+        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
+        for r in records:
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {r['damping_ratio']:12.5f}")
+    return 0
+
+
+# --------------------------------------------------------------------------------------------------
+# h9 compare
+# --------------------------------------------------------------------------------------------------
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from h9.compare import compare_table
+
+    number = int(args.table.removeprefix("table"))
+    comp = compare_table(number, args.method, args.analysis)
+    if args.format == "csv":
+        rows = comp.rows()
+        buf = io.StringIO()
+        w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+        print(buf.getvalue(), end="")
+    else:
+        print(comp.markdown(), end="")
+    return 0
+
+
+# --------------------------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="h9", description="Structural dynamics of a free-flying helicopter (H9).")
+    parser.add_argument("--version", action="version", version=f"h9 {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("modes", help="eigenfrequencies, damping and labels at one rotor speed")
+    _add_model_options(p)
+    p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz (default 0)")
+    p.add_argument("--n", type=int, default=None, help="number of lowest modes (default: all)")
+    p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    p.set_defaults(func=_cmd_modes)
+
+    from h9.reference.paper import TABLES
+
+    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%)")
+    p.add_argument("table", choices=[f"table{n}" for n in TABLES])
+    p.add_argument("--method", choices=METHODS, default="fem")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen")
+    p.add_argument("--format", choices=("markdown", "csv"), default="markdown")
+    p.set_defaults(func=_cmd_compare)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``h9`` console script; returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        return args.func(args)
+    except (UsageError, config.ConfigError) as err:
+        print(f"h9: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("h9: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
