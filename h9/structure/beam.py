@@ -85,7 +85,7 @@ def element_matrices(L: float, sec: Section, tension: Callable[[float], float]) 
         wt = 0.5 * gw * L
         r = _shape_rows(L, xi)
 
-        def outer(a: str, b: str) -> np.ndarray:
+        def outer(a: str, b: str, r: dict[str, np.ndarray] = r) -> np.ndarray:
             return np.outer(r[a], r[b])
 
         M += wt * (
@@ -107,6 +107,6 @@ def element_matrices(L: float, sec: Section, tension: Callable[[float], float]) 
         )
         N = tension(xi * L)
         KN += wt * N * (outer("dv", "dv") + outer("dw", "dw") + sec.trapeze_ratio_m2 * outer("dphi", "dphi"))
-        # Coriolis: T contains rhoA Omega (x + u) v' - rhoA Omega v u'  ->  u-eq: -2 rhoA Omega v', v-eq: +2 rhoA Omega u'
+        # Coriolis: T has rhoA Omega ((x + u) v' - v u'): u-eq gets -2 rhoA Omega v', v-eq +2 rhoA Omega u'
         G += wt * 2.0 * sec.rhoA * (outer("v", "u") - outer("u", "v"))
     return ElementMatrices(M, G, K0, Kw, KN)
