@@ -43,8 +43,8 @@ class ElementMatrices:
 def _shape_rows(L: float, xi: float) -> dict[str, np.ndarray]:
     """Rows mapping the 12 element DOFs to u, v, w, phi and their derivatives at xi = x/L."""
     z = np.zeros(12)
-    h = np.array([1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (-(xi**2) + xi**3)])
-    dh = np.array([-6 * xi + 6 * xi**2, L * (1 - 4 * xi + 3 * xi**2), 6 * xi - 6 * xi**2, L * (-2 * xi + 3 * xi**2)]) / L
+    h = np.array([1 - 3 * xi**2 + 2 * xi**3, L * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, L * (xi**3 - xi**2)])
+    dh = np.array([6 * xi**2 - 6 * xi, L * (1 - 4 * xi + 3 * xi**2), 6 * xi - 6 * xi**2, L * (3 * xi**2 - 2 * xi)]) / L
     ddh = np.array([-6 + 12 * xi, L * (-4 + 6 * xi), 6 - 12 * xi, L * (-2 + 6 * xi)]) / L**2
     lin, dlin = np.array([1 - xi, xi]), np.array([-1.0, 1.0]) / L
 
