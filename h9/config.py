@@ -224,10 +224,10 @@ class TailRotorConfig:
 
 @dataclass(frozen=True)
 class HubSupportConfig:
-    """Hub on an elastic support in the rotor plane (ground-resonance models)."""
+    """Hub on an elastic support in the rotor plane (ground-resonance models), inertial x and y axes."""
 
-    mass_x_kg: float = _positive()
-    mass_y_kg: float = _positive()
+    mass_x_kg: float = _positive(doc="support mass moving in x, without the blades (they are added)")
+    mass_y_kg: float = _positive(doc="support mass moving in y, without the blades (they are added)")
     stiffness_x_n_m: float = _positive()
     stiffness_y_n_m: float = _positive()
     damping_x_ns_m: float = _nonneg(0.0)

@@ -2,21 +2,39 @@
 
 Every analysis takes a :class:`h9.linear.LinearSystem` and returns :class:`h9.modes.Modes`, so the
 rest of h9 (tables, sweeps, plots) does not care which one ran.
+
+* ``frozen`` (:mod:`h9.analysis.frozen`): the matrices at one instant, as the paper tabulates;
+* ``mbc`` (:mod:`h9.analysis.mbc`): the exact time-invariant system of N >= 3 identical blades;
+* ``floquet`` (:mod:`h9.analysis.floquet`): the exact answer for any periodic system (needs
+  ``at_azimuth``), practical up to a few hundred DOFs.
+
+``frame`` (exact analyses only): ``fixed`` reports fixed-frame frequencies; ``rotating`` moves modes
+dominated by blade motion into the rotating frame, for comparison with frozen results.
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
+from h9.analysis import floquet, frozen, mbc
 from h9.linear import LinearSystem
-from h9.modes import Modes, solve
+from h9.modes import Modes
 
 Analysis = Literal["frozen", "mbc", "floquet"]
 ANALYSES: tuple[str, ...] = ("frozen", "mbc", "floquet")
+Frame = Literal["fixed", "rotating"]
+FRAMES: tuple[str, ...] = ("fixed", "rotating")
 
 
-def analyse(system: LinearSystem, analysis: Analysis = "frozen", n_modes: int | None = None) -> Modes:
-    """Modes of ``system`` by the chosen analysis (frozen: eigenvalues at the linearization instant)."""
+def analyse(system: LinearSystem, analysis: Analysis = "frozen", n_modes: int | None = None,
+            frame: Frame = "fixed") -> Modes:
+    """Modes of ``system`` by the chosen analysis. Raises ValueError if it does not apply."""
+    if frame not in FRAMES:
+        raise ValueError(f"unknown frame {frame!r}; use one of {FRAMES}")
     if analysis == "frozen":
-        return solve(system, n_modes)
-    raise NotImplementedError(f"analysis {analysis!r} is not implemented yet")
+        return frozen.analyse(system, n_modes)
+    if analysis == "mbc":
+        return mbc.analyse(system, n_modes, frame)
+    if analysis == "floquet":
+        return floquet.analyse(system, n_modes, frame)
+    raise ValueError(f"unknown analysis {analysis!r}; use one of {ANALYSES}")
