@@ -99,8 +99,6 @@ def simulate(cfg: ModelConfig, speed_hz: float, q0: np.ndarray, v0: np.ndarray, 
     settings.timeIntegration.verboseMode = 0
     settings.solutionSettings.writeSolutionToFile = False
     settings.solutionSettings.sensorsWritePeriod = step_s
-    settings.displayComputationTime = False
-    settings.displayStatistics = False
     exu.SolveDynamic(mbs, settings)
 
     data = mbs.GetSensorStoredData(sensor)

@@ -1,0 +1,136 @@
+"""Floquet analysis: against MBC, against rotating-frame solutions, integrator accuracy, limits."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from h9.analysis import analyse, floquet, mbc
+from h9.analysis.periodic import PeriodicSystem
+from h9.config import HubSupportConfig, RigidBladeConfig
+from h9.linear import LinearSystem
+from h9.structure.rigid_rotor import coleman_system
+
+BLADE = RigidBladeConfig(mass_kg=60.0, first_moment_kg_m=210.0, inertia_kg_m2=980.0, hinge_offset_m=0.3,
+                         lag_stiffness_nm_rad=0.0, lag_damping_nms_rad=3000.0)
+ANISOTROPIC = HubSupportConfig(mass_x_kg=2000.0, mass_y_kg=3000.0, stiffness_x_n_m=363000.0,
+                               stiffness_y_n_m=1596000.0, damping_x_ns_m=3450.0, damping_y_ns_m=4950.0)
+ISOTROPIC = HubSupportConfig(mass_x_kg=2500.0, mass_y_kg=2500.0, stiffness_x_n_m=8e5, stiffness_y_n_m=8e5,
+                             damping_x_ns_m=4000.0, damping_y_ns_m=4000.0)
+
+
+def rotor(blades: list, hub: HubSupportConfig, omega: float, psi1: float = 0.2) -> LinearSystem:
+    n = len(blades)
+    return coleman_system(blades, hub, omega, [psi1 + 2 * math.pi * k / n for k in range(n)])
+
+
+def multipliers(system: LinearSystem) -> np.ndarray:
+    mono = floquet.monodromy(PeriodicSystem.from_system(system))
+    return np.linalg.eigvals(mono.matrix)
+
+
+def assert_same_set(a: np.ndarray, b: np.ndarray, rtol: float) -> None:
+    assert len(a) == len(b)
+    scale = max(np.max(np.abs(a)), 1e-300)
+    for x in a:
+        assert np.min(np.abs(b - x)) <= rtol * max(abs(x), 1e-3 * scale)
+
+
+@pytest.mark.parametrize("omega", [16.3, 22.0, 31.4])
+@pytest.mark.parametrize("frame", ["fixed", "rotating"])
+def test_floquet_equals_mbc_on_ground_resonance(omega: float, frame: str) -> None:
+    """Issue 4: MBC and Floquet characteristic exponents agree to 1e-6 relative (measured ~1e-11),
+    frequencies resolved beyond +-k Omega, in both frames; unstable (16.3, 31.4) and stable (22.0)."""
+    sys = rotor([BLADE] * 5, ANISOTROPIC, omega)
+    a = analyse(sys, "mbc", frame=frame).eigenvalues
+    b = analyse(sys, "floquet", frame=frame).eigenvalues
+    np.testing.assert_allclose(b, a, rtol=1e-6)
+    assert (np.max(a.real) > 0) == (omega != 22.0)
+
+
+def test_mbc_without_the_derivative_terms_is_wrong() -> None:
+    """T^T M T, T^T D T, T^T K T alone miss the Coriolis and centrifugal terms of the transformation:
+    their eigenvalues are not Floquet exponents (multipliers differ), the full MBC's are."""
+    omega = 31.4
+    sys = rotor([BLADE] * 5, ANISOTROPIC, omega)
+    T = mbc.transform(sys).toarray()
+    naive = sys.with_matrices(T.T @ sys.M @ T, T.T @ sys.D @ T, T.T @ sys.K @ T)
+    period = 2 * math.pi / omega
+    mu = multipliers(sys)
+    full = np.exp(np.linalg.eigvals(mbc.mbc_system(sys).state_matrix()) * period)
+    assert_same_set(full, mu, 1e-8)
+    wrong = np.exp(np.linalg.eigvals(naive.state_matrix()) * period)
+    assert max(np.min(np.abs(mu - w)) for w in wrong) > 1e-2
+
+
+def _rotating_hub_system(sys: LinearSystem) -> LinearSystem:
+    """Hub coordinates moved into the rotating frame, x + i y = e^{i Omega t}(xi + i eta), with the
+    derivative terms; time-invariant for an isotropic support, any number of blades, alike or not."""
+    w = sys.omega_rad_s
+    n = sys.n_dof
+    T, T1, T2 = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
+    T1[:2, :2] = [[0.0, -1.0], [1.0, 0.0]]
+    T2[:2, :2] = -np.eye(2)
+    M, D, K = sys.M, sys.D, sys.K
+    return sys.with_matrices(T.T @ M @ T, T.T @ (D @ T + 2 * w * M @ T1),
+                             T.T @ (K @ T + w * D @ T1 + w**2 * M @ T2))
+
+
+@pytest.mark.parametrize("blades", [
+    [BLADE] * 2,
+    [BLADE, replace(BLADE, lag_damping_nms_rad=1000.0, lag_stiffness_nm_rad=3e4)],
+    [BLADE] * 4 + [replace(BLADE, lag_damping_nms_rad=500.0)],
+], ids=["two-blade", "two-dissimilar", "five-one-damper-off"])
+def test_floquet_on_systems_mbc_cannot_handle(blades: list) -> None:
+    """Two-bladed and dissimilar rotors (MBC inapplicable) on an isotropic support: in fully rotating
+    coordinates they are time-invariant, so the Floquet multipliers must be e^{lambda T} of that system."""
+    omega = 27.0
+    sys = rotor(blades, ISOTROPIC, omega)
+    exact = np.exp(np.linalg.eigvals(_rotating_hub_system(sys).state_matrix()) * 2 * math.pi / omega)
+    assert_same_set(multipliers(sys), exact, 1e-8)
+    modes = analyse(sys, "floquet")
+    assert len(modes) == sys.n_dof
+    period = 2 * math.pi / omega
+    assert_same_set(np.exp(np.concatenate([modes.eigenvalues, modes.eigenvalues.conj()]) * period), exact, 1e-8)
+
+
+def test_magnus_monodromy_matches_an_independent_integrator() -> None:
+    """Sixth-order Magnus against scipy's DOP853 at tight tolerance, and its order of convergence."""
+    sys = rotor([BLADE] * 5, ANISOTROPIC, 25.0)
+    periodic = PeriodicSystem.from_system(sys)
+    w = sys.omega_rad_s
+    period = 2 * math.pi / w
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        n2 = 2 * sys.n_dof
+        return (periodic.state_matrix(periodic.psi0 + w * t) @ y.reshape(n2, n2)).ravel()
+
+    ref = solve_ivp(rhs, (0, period), np.eye(2 * sys.n_dof).ravel(), method="DOP853", rtol=1e-13, atol=1e-13)
+    phi_ref = ref.y[:, -1].reshape(2 * sys.n_dof, -1)
+    err = [np.max(np.abs(floquet.monodromy(periodic, n_steps=k, n_samples=8).matrix - phi_ref)) for k in (16, 32)]
+    assert err[1] < 1e-6 * np.max(np.abs(phi_ref))
+    assert err[0] / err[1] > 2**5  # sixth order (2^6 = 64 in the asymptotic range)
+    default = floquet.monodromy(periodic).matrix
+    assert np.max(np.abs(default - phi_ref)) < 1e-9 * np.max(np.abs(phi_ref))
+
+
+def test_periodic_fit_reproduces_the_model() -> None:
+    sys = rotor([BLADE] * 5, ANISOTROPIC, 25.0)
+    periodic = PeriodicSystem.from_system(sys)
+    assert periodic.fit_error < 1e-12
+    for psi in (0.123, 2.5, 5.9):
+        other = sys.at_azimuth(psi)
+        for got, exp in zip(periodic.matrices(psi), (other.M, other.D, other.K)):
+            np.testing.assert_allclose(got, exp, atol=1e-9 * np.max(np.abs(exp)))
+
+
+def test_floquet_refuses_what_it_cannot_do() -> None:
+    sys = rotor([BLADE] * 5, ANISOTROPIC, 25.0)
+    with pytest.raises(ValueError, match="at_azimuth"):
+        analyse(replace(sys, at_azimuth=None), "floquet")
+    with pytest.raises(ValueError, match="speed > 0"):
+        analyse(rotor([BLADE] * 5, ANISOTROPIC, 0.0), "floquet")

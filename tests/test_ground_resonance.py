@@ -1,0 +1,126 @@
+"""Ground resonance: Coleman's analytic result, frozen vs exact, nonlinear simulation, bands."""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from h9 import config
+from h9.analysis import analyse, mbc, stability
+from h9.build import linear_system
+from h9.config import HubSupportConfig, RigidBladeConfig
+from h9.structure.rigid_rotor import coleman_system
+
+MODEL = Path(__file__).resolve().parents[1] / "models" / "ground_resonance.toml"
+RESULTS = Path(__file__).resolve().parents[1] / "results" / "stability"
+
+
+@pytest.fixture(scope="module")
+def cfg() -> config.ModelConfig:
+    return config.load(MODEL)
+
+
+def _isotropic_undamped(omega: float, n: int = 5) -> tuple[RigidBladeConfig, HubSupportConfig, float]:
+    blade = RigidBladeConfig(mass_kg=60.0, first_moment_kg_m=210.0, inertia_kg_m2=980.0, hinge_offset_m=0.3,
+                             lag_stiffness_nm_rad=5.0e4)
+    hub = HubSupportConfig(mass_x_kg=2500.0, mass_y_kg=2500.0, stiffness_x_n_m=6.0e5, stiffness_y_n_m=6.0e5)
+    return blade, hub, omega
+
+
+@pytest.mark.parametrize("omega", [8.0, 17.0, 21.0, 24.0, 30.0, 45.0])
+def test_coleman_isotropic_undamped_characteristic_equation(omega: float) -> None:
+    """Coleman: with eta = zeta_c + i zeta_s and w = x + i y the cyclic lag / hub system reduces to
+    [I (lambda - i Omega)^2 + K_zeta + S e Omega^2] (M lambda^2 + K) - N S^2 lambda^4 / 2 = 0
+    (M = hub + blade mass); its roots and their conjugates are the coupled MBC eigenvalues."""
+    n = 5
+    blade, hub, omega = _isotropic_undamped(omega, n)
+    sys = coleman_system([blade] * n, hub, omega, [2 * math.pi * k / n for k in range(n)])
+    lam_mbc = np.linalg.eigvals(mbc.mbc_system(sys).state_matrix())
+
+    I, S = blade.inertia_kg_m2, blade.first_moment_kg_m
+    kz = blade.lag_stiffness_nm_rad + S * blade.hinge_offset_m * omega**2
+    M, K = hub.mass_x_kg + n * blade.mass_kg, hub.stiffness_x_n_m
+    a = np.poly1d([I, -2j * I * omega, kz - I * omega**2])  # I (lambda - i Omega)^2 + k_zeta
+    quartic = a * np.poly1d([M, 0.0, K]) - np.poly1d([n * S**2 / 2, 0, 0, 0, 0])
+    roots = np.roots(quartic.coeffs)
+    expected = np.concatenate([roots, roots.conj()])
+    # uncoupled: collective and cyclic-2 (reactionless) lag modes
+    nu = math.sqrt(kz / I)
+    for shift in (0.0, 2 * omega, -2 * omega):
+        expected = np.concatenate([expected, [1j * (nu + shift), -1j * (nu + shift)]])
+    scale = max(abs(expected))
+    for lam in expected:
+        assert np.min(np.abs(lam_mbc - lam)) < 1e-9 * scale
+    assert len(lam_mbc) == len(expected)
+    # Coleman's instability: complex roots off the imaginary axis of the quartic <=> MBC unstable
+    assert (np.max(roots.real) > 1e-9 * scale) == (np.max(lam_mbc.real) > 1e-9 * scale)
+
+
+def test_coleman_isotropic_undamped_has_an_unstable_band() -> None:
+    """The undamped isotropic model is unstable where Omega - nu meets the hub frequency, stable far away."""
+    n = 5
+
+    def growth(omega: float) -> float:
+        blade, hub, _ = _isotropic_undamped(omega, n)
+        sys = coleman_system([blade] * n, hub, omega, [2 * math.pi * k / n for k in range(n)])
+        return float(np.max(np.linalg.eigvals(mbc.mbc_system(sys).state_matrix()).real))
+
+    hub_rad_s = math.sqrt(6.0e5 / 2800.0)
+    # regressing lag frequency Omega - nu equals the hub frequency at this speed
+    omega_c = next(w for w in np.arange(5.0, 60.0, 0.01)
+                   if w - math.sqrt((5.0e4 + 63.0 * w**2) / 980.0) >= hub_rad_s)
+    assert growth(omega_c) > 0.1
+    assert growth(5.0) < 1e-9 and growth(60.0) < 1e-9
+
+
+def test_frozen_misses_the_instability(cfg: config.ModelConfig) -> None:
+    """GUIDE section 5: at a speed inside a band the exact analysis is unstable, the frozen one is not,
+    and the frozen eigenvalues do not depend on the azimuth of the instant."""
+    sys = linear_system(cfg, 5.0)
+    assert stability.growth_rate(analyse(sys, "mbc").eigenvalues) > 0.5
+    frozen = analyse(sys, "frozen").eigenvalues
+    assert stability.growth_rate(frozen) < -0.1
+    turned = analyse(sys.at_azimuth(0.3), "frozen").eigenvalues
+    np.testing.assert_allclose(np.sort_complex(turned), np.sort_complex(frozen), rtol=1e-12)
+
+
+def test_nonlinear_simulation_growth_rate(cfg: config.ModelConfig) -> None:
+    """Exudyn's nonlinear KinematicTree model, started from a small hub displacement, grows at Re lambda
+    of the unstable exact mode (within 1%; measured 2e-4) and at its fixed-frame frequency."""
+    from h9.mbs.ground_resonance_sim import growth_rate, simulate
+
+    speed = 5.0
+    modes = analyse(linear_system(cfg, speed), "floquet")
+    lam = modes.eigenvalues[np.argmax(modes.eigenvalues.real)]
+    q0 = np.zeros(2 + cfg.rotor.n_blades)
+    q0[0] = 1e-7
+    traj = simulate(cfg, speed, q0, np.zeros_like(q0), end_time_s=8.0, step_s=1e-3)
+    assert np.max(np.abs(traj.q[:, 2:])) < 1e-3  # still small: linear growth, not a limit cycle
+    late = traj.time_s > 3.0
+    sigma, w = growth_rate(traj.time_s[late], traj.q[late, 1])
+    assert sigma == pytest.approx(lam.real, rel=0.01)
+    assert w == pytest.approx(lam.imag, rel=0.001)
+
+
+def test_instability_bands_are_the_reported_ones(cfg: config.ModelConfig) -> None:
+    """results/stability/ground_resonance_bands.csv (from studies/ground_resonance.py) holds the bands
+    of the current model; Floquet confirms every edge: stable 0.05 rad/s outside, unstable inside."""
+    with open(RESULTS / "ground_resonance_bands.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    reported = [(float(r["start_rad_s"]), float(r["end_rad_s"])) for r in rows]
+
+    def build(omega: float):
+        return linear_system(cfg, omega / (2 * math.pi))
+
+    growth = stability.growth_function(build, lambda s: analyse(s, "mbc").eigenvalues)
+    bands = stability.instability_bands(growth, 1.0, 80.0, 0.25)
+    assert len(bands) == len(reported) == 2
+    np.testing.assert_allclose(np.array(bands), np.array(reported), atol=1e-3)
+    floquet = stability.growth_function(build, lambda s: analyse(s, "floquet").eigenvalues)
+    for lo, hi in bands:
+        assert floquet(lo - 0.05) < 0 < floquet(lo + 0.05)
+        assert floquet(hi - 0.05) > 0 > floquet(hi + 0.05)
