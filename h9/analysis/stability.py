@@ -25,11 +25,14 @@ def instability_bands(
     reported with that end.
     """
     grid = np.arange(start, stop + 0.5 * step, step)
-    values = np.array([growth(x) for x in grid])
-    edges = []
-    for a, b, ga, gb in zip(grid[:-1], grid[1:], values[:-1], values[1:]):
-        if (ga > 0) != (gb > 0):
-            edges.append(brentq(growth, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps))
+    return bands_from_samples(grid, np.array([growth(x) for x in grid]), growth, xtol)
+
+
+def bands_from_samples(grid: np.ndarray, values: np.ndarray, growth: Callable[[float], float],
+                       xtol: float) -> list[tuple[float, float]]:
+    """As :func:`instability_bands`, from ``growth`` already sampled on ``grid``."""
+    edges = [brentq(growth, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps)
+             for a, b, ga, gb in zip(grid[:-1], grid[1:], values[:-1], values[1:]) if (ga > 0) != (gb > 0)]
     bounds = ([grid[0]] if values[0] > 0 else []) + edges + ([grid[-1]] if values[-1] > 0 else [])
     return [(float(bounds[i]), float(bounds[i + 1])) for i in range(0, len(bounds), 2)]
 

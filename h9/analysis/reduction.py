@@ -1,0 +1,66 @@
+"""Modal reduction of a rotor LinearSystem for Floquet: fixed-frame DOFs kept, blades on their own modes.
+
+Each blade's coordinates (relative to the rotating hub) are replaced by the lowest undamped modes of
+that blade with the fixed-frame DOFs held: the blade's diagonal block (M_bb, symmetric part of K_bb)
+at the system's instant, the rotating blade on a fixed hub. The same basis serves every blade and
+every azimuth (blade blocks of identical blades do not depend on the azimuth in mixed coordinates),
+so the reduced system is again a periodic rotor system with ``at_azimuth``, and MBC and Floquet both
+apply to it. Fixed-interface modes only (no static correction), so converge it in the mode count.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from h9.linear import FAMILIES, LinearSystem
+
+
+def blade_modes(system: LinearSystem, n_modes: int) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """Lowest ``n_modes`` hub-fixed modes of blade 1: DOF positions (in blade 1), shapes, families."""
+    bi = np.asarray(system.blade_index)
+    idx = np.flatnonzero(bi == 0)
+    idx = idx[np.argsort(np.asarray(system.blade_dof)[idx])]
+    M = system.M[np.ix_(idx, idx)]
+    K = system.K[np.ix_(idx, idx)]
+    n_modes = min(n_modes, len(idx))
+    _, phi = sla.eigh(0.5 * (K + K.T), 0.5 * (M + M.T), subset_by_index=[0, n_modes - 1])
+    fam = np.asarray(system.dof_family)[idx]
+    families = []
+    for j in range(n_modes):
+        energy = [float(phi[fam == f, j] @ M[np.ix_(fam == f, fam == f)] @ phi[fam == f, j]) for f in FAMILIES]
+        families.append(FAMILIES[int(np.argmax(energy))])
+    return idx, phi, tuple(families)
+
+
+def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
+    """The system on its fixed-frame DOFs plus ``n_blade_modes`` modes per blade (labels ``b{k}.m{j}``)."""
+    bi = np.asarray(system.blade_index)
+    bd = np.asarray(system.blade_dof)
+    ref, phi, fam = blade_modes(system, n_blade_modes)
+    order_dof = bd[ref]
+    fixed = np.flatnonzero(bi < 0)
+    n_b, r = system.n_blades, phi.shape[1]
+    basis = np.zeros((system.n_dof, len(fixed) + n_b * r))
+    basis[fixed, np.arange(len(fixed))] = 1.0
+    labels = [system.dof_labels[i] for i in fixed]
+    for k in range(n_b):
+        rows = np.array([np.flatnonzero((bi == k) & (bd == j))[0] for j in order_dof])
+        cols = len(fixed) + k * r + np.arange(r)
+        basis[np.ix_(rows, cols)] = phi
+        labels += [f"b{k + 1}.m{j + 1}" for j in range(r)]
+
+    def project(s: LinearSystem) -> LinearSystem:
+        B = basis
+        return LinearSystem(
+            M=B.T @ s.M @ B, D=B.T @ s.D @ B, K=B.T @ s.K @ B, dof_labels=tuple(labels),
+            dof_family=tuple([system.dof_family[i] for i in fixed] + list(fam) * n_b),
+            blade_index=np.concatenate([np.full(len(fixed), -1), np.repeat(np.arange(n_b), r)]),
+            blade_dof=np.concatenate([np.full(len(fixed), -1), np.tile(np.arange(r), n_b)]),
+            dof_position_m=np.full(len(labels), np.nan), omega_rad_s=s.omega_rad_s,
+            blade_azimuths_rad=s.blade_azimuths_rad,
+            meta={**s.meta, "reduced_blade_modes": r, "full_n_dof": s.n_dof},
+            at_azimuth=None if s.at_azimuth is None else (lambda psi: project(s.at_azimuth(psi))),
+        )
+
+    return project(system)

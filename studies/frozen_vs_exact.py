@@ -1,0 +1,145 @@
+"""Frozen vs exact (MBC) stability of the free H9 over rotor speed, soft / medium / stiff suspension.
+
+The paper's Table 8 and fans come from the frozen linearization; the exact answer for the periodic
+rotor-fuselage system is the multiblade (MBC) one (Floquet agrees: tests/test_analysis_h9.py). For
+suspension factors f_s = 1, 10, 100 this scans the rotor speed, finds the unstable bands of each
+analysis (edges refined to 0.005 Hz), and lists where they disagree.
+
+Writes results/stability/frozen_vs_exact.md, .csv (one row per speed, factor and analysis) and .png.
+Runs on the FEM H9 if it exists, else on the Exudyn H9 (``--method`` forces one).
+
+Run: .venv/bin/python studies/frozen_vs_exact.py [--method fem|mbs] [--step 0.25] [--n 80]
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from h9 import config  # noqa: E402
+from h9.analysis import analyse, stability  # noqa: E402
+from h9.build import linear_system  # noqa: E402
+from h9.linear import LinearSystem  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "results" / "stability"
+FACTORS = {"soft": 1.0, "medium": 10.0, "stiff": 100.0}
+ANALYSES = ("frozen", "mbc")
+Bands = list[tuple[float, float]]
+
+
+def available_method(cfg: config.ModelConfig) -> str:
+    """The first model side that builds the H9: fem, else mbs."""
+    for method in ("fem", "mbs"):
+        try:
+            linear_system(cfg, 1.0, method)
+            return method
+        except (ImportError, NotImplementedError):
+            continue
+    raise SystemExit("neither the FEM nor the Exudyn side can build the H9 yet")
+
+
+def least_stable(system: LinearSystem, analysis: str, n_modes: int) -> tuple[float, float, float, str]:
+    """(max Re lambda 1/s, its frequency Hz, damping ratio, label) among the lowest n_modes."""
+    modes = analyse(system, analysis, n_modes)
+    i = int(np.argmax(modes.eigenvalues.real))
+    return (float(modes.eigenvalues[i].real), float(modes.frequency_hz[i]), float(modes.damping_ratio[i]),
+            modes.labels[i])
+
+
+def difference(a: Bands, b: Bands) -> Bands:
+    """Parts of the intervals a not covered by the intervals b."""
+    out = []
+    for lo, hi in a:
+        pieces = [(lo, hi)]
+        for blo, bhi in b:
+            pieces = [p for x, y in pieces for p in ((x, min(y, blo)), (max(x, bhi), y)) if p[1] - p[0] > 1e-9]
+        out += pieces
+    return out
+
+
+def fmt(bands: Bands) -> str:
+    return ", ".join(f"{lo:.3f}-{hi:.3f}" for lo, hi in bands) or "none"
+
+
+def study(build: Callable[[float], LinearSystem], speeds: np.ndarray, n_modes: int
+          ) -> tuple[list[dict], dict[str, Bands]]:
+    """Scan ``speeds`` (Hz) with both analyses; return per-speed rows and the refined unstable bands."""
+    rows, growth = [], {a: [] for a in ANALYSES}
+    for speed in speeds:
+        system = build(speed)
+        for a in ANALYSES:
+            g, f, z, label = least_stable(system, a, n_modes)
+            growth[a].append(g)
+            rows.append({"speed_hz": f"{speed:.4f}", "analysis": a, "max_re_lambda_1_s": f"{g:.6f}",
+                         "frequency_hz": f"{f:.5f}", "damping_ratio": f"{z:.6f}", "label": label})
+    bands = {}
+    for a in ANALYSES:
+        def g_of(speed: float, a: str = a) -> float:
+            return least_stable(build(speed), a, n_modes)[0]
+        bands[a] = stability.bands_from_samples(speeds, np.array(growth[a]), g_of, xtol=0.005)
+    return rows, bands
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--method", choices=("fem", "mbs"))
+    parser.add_argument("--start", type=float, default=0.5)
+    parser.add_argument("--stop", type=float, default=8.0)
+    parser.add_argument("--step", type=float, default=0.25)
+    parser.add_argument("--n", type=int, default=80, help="lowest modes considered per analysis")
+    args = parser.parse_args()
+    base = config.load(ROOT / "models" / "h9.toml")
+    method = args.method or available_method(base)
+    speeds = np.arange(args.start, args.stop + 0.5 * args.step, args.step)
+    OUT.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    all_rows, summary = [], []
+    fig, axes = plt.subplots(len(FACTORS), 1, figsize=(8, 9), sharex=True)
+    for ax, (name, factor) in zip(axes, FACTORS.items()):
+        cfg = base.replace(**{"suspension.factor": factor})
+        rows, bands = study(lambda s, cfg=cfg: linear_system(cfg, s, method), speeds, args.n)
+        all_rows += [{"suspension": name, **r} for r in rows]
+        summary.append((name, factor, bands))
+        for a, style in zip(ANALYSES, ("o-", ".-")):
+            g = [float(r["max_re_lambda_1_s"]) for r in rows if r["analysis"] == a]
+            ax.plot(speeds, g, style, ms=4, lw=1, label=f"{a}: unstable {fmt(bands[a])} Hz")
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylabel("max Re lambda (1/s)")
+        ax.set_title(f"H9, {name} suspension (f_s = {factor:g}), {method.upper()} model")
+        ax.legend(fontsize=8)
+        print(name, {a: fmt(b) for a, b in bands.items()}, f"{time.perf_counter() - t0:.0f} s", flush=True)
+    axes[-1].set_xlabel("main-rotor speed n (Hz)")
+    fig.tight_layout()
+    fig.savefig(OUT / "frozen_vs_exact.png", dpi=120)
+    with open(OUT / "frozen_vs_exact.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(all_rows[0]))
+        writer.writeheader()
+        writer.writerows(all_rows)
+    md = ["# Frozen vs exact stability of the H9", "",
+          f"Model: models/h9.toml, {method.upper()} side, suspension factor varied; rotor speed "
+          f"{args.start:g}..{args.stop:g} Hz every {args.step:g} Hz, band edges refined to 0.005 Hz; lowest "
+          f"{args.n} modes of each analysis. Frozen: the paper's linearization at one instant; exact: the "
+          "multiblade (MBC) system, equal to Floquet.", "",
+          "| suspension | f_s | frozen unstable (Hz) | exact unstable (Hz) | frozen only (false alarm) | "
+          "exact only (missed by frozen) |", "|---|---|---|---|---|---|"]
+    for name, factor, bands in summary:
+        frozen, exact = bands["frozen"], bands["mbc"]
+        md.append(f"| {name} | {factor:g} | {fmt(frozen)} | {fmt(exact)} | {fmt(difference(frozen, exact))} | "
+                  f"{fmt(difference(exact, frozen))} |")
+    md += ["", f"Per-speed least-stable modes: frozen_vs_exact.csv. Run time {time.perf_counter() - t0:.0f} s.", ""]
+    (OUT / "frozen_vs_exact.md").write_text("\n".join(md))
+    print("\n".join(md))
+
+
+if __name__ == "__main__":
+    main()
