@@ -104,13 +104,12 @@ def _coordinates(system: LinearSystem, frame: Frame, psi: np.ndarray) -> list[np
 
 
 def _clusters(mu: np.ndarray, tol: float = 1e-9) -> list[np.ndarray]:
-    """Index groups of (numerically) equal multipliers."""
-    scale = max(1.0, float(np.max(np.abs(mu))))
+    """Index groups of (numerically) equal multipliers, |mu_i - mu_j| <= tol |mu_i|."""
     left = list(np.argsort(mu.real))
     out = []
     while left:
         i = left.pop(0)
-        group = [i] + [j for j in left if abs(mu[j] - mu[i]) <= tol * scale]
+        group = [i] + [j for j in left if abs(mu[j] - mu[i]) <= tol * abs(mu[i])]
         left = [j for j in left if j not in group]
         out.append(np.array(group))
     return out
