@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from typing import Literal
 
 from h9.config import ModelConfig
@@ -12,11 +14,22 @@ METHODS: tuple[str, ...] = ("fem", "mbs")
 
 
 def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> LinearSystem:
-    """Linearize the model ``cfg`` at main-rotor speed ``speed_hz`` (Hz) with the FEM or Exudyn side."""
+    """Linearize the model ``cfg`` at main-rotor speed ``speed_hz`` (Hz) with the FEM or Exudyn side.
+
+    A rotor system that does not bring its own ``at_azimuth`` gets one that rebuilds the model with
+    ``rotor.azimuth_deg`` set (what the Floquet analysis needs).
+    """
     if method == "fem":
         from h9.structure.assembly import linear_system as build
     elif method == "mbs":
         from h9.mbs.assembly import linear_system as build
     else:
         raise ValueError(f"unknown method {method!r}; use one of {METHODS}")
-    return build(cfg, speed_hz)
+    system = build(cfg, speed_hz)
+    if system.at_azimuth is None and system.n_blades > 0:
+
+        def at_azimuth(psi_rad: float) -> LinearSystem:
+            return linear_system(cfg.replace(**{"rotor.azimuth_deg": math.degrees(psi_rad)}), speed_hz, method)
+
+        system = replace(system, at_azimuth=at_azimuth)
+    return system
