@@ -10,6 +10,7 @@ import argparse
 import csv
 import io
 import json
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
@@ -102,6 +103,24 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------------------
+# h9 flap
+# --------------------------------------------------------------------------------------------------
+
+
+def _cmd_flap(args: argparse.Namespace) -> int:
+    from h9.flap import Aerodynamics, derivatives, parse_list
+
+    try:
+        lists = {k: parse_list(getattr(args, k), f"--{k.replace('_', '-')}") for k in ("P", "gamma", "mu", "theta_q")}
+        res = derivatives(**lists, n_modes=args.modes, n_harmonics=args.harmonics,
+                          aero=Aerodynamics(alpha_c=args.alpha_c))
+    except ValueError as err:
+        raise UsageError(f"--{err}" if not str(err).startswith("--") else str(err)) from None
+    print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
+    return 0
+
+
+# --------------------------------------------------------------------------------------------------
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -124,6 +143,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--analysis", choices=ANALYSES, default="frozen")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown")
     p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("flap", help="flap-response derivatives (NASA TN D-7856 harmonic balance)")
+    p.add_argument("--P", required=True, help="flap frequencies per rev: LIST (a,b,c or START:STOP:STEP), inf allowed")
+    p.add_argument("--gamma", required=True, help="Lock numbers: LIST")
+    p.add_argument("--mu", required=True, help="advance ratios: LIST")
+    p.add_argument("--theta-q", dest="theta_q", default="0", help="pitch-flap coupling of mode 1: LIST (-inf allowed)")
+    p.add_argument("--modes", type=int, default=2, help="elastic flap modes J (default 2)")
+    p.add_argument("--harmonics", type=int, default=3, help="harmonics N (default 3)")
+    p.add_argument("--alpha-c", dest="alpha_c", choices=("report", "uniform"), default="report",
+                   help="alpha_c forcing: report (reproduces Appendix C) or uniform (inflow -mu alpha_c, Table 1)")
+    p.add_argument("--format", choices=("json", "csv"), default="json")
+    p._negative_number_matcher = re.compile(r"^-(inf|\d|\.\d)")  # LIST values such as -inf or -1.1:0.8:0.1
+    p.set_defaults(func=_cmd_flap)
     return parser
 
 

@@ -9,9 +9,11 @@ Two entry points:
 * :func:`configured_blade` ``(cfg, speed_hz)``: any configured blade (hinges, delta3, pitch, stiff root,
   the H9 blade included) at its rotor speed; its flap modes (label F) as a Rayleigh-Ritz basis.
 
-Mode shapes are read from the FE nodal values w (flap) and ry = -dw/dx, cubic between nodes exactly as
-the elements interpolate them; at a hinge node the outboard slope adds the hinge rotation. The modal
-integrals (mass, stiffness, first moments) are taken with the FE matrices themselves.
+Modes are normalised as the report's (int_0^1 phi^2 dr = 1, positive next to the root; see
+:func:`h9.flap.blade.normalised`). Shapes are read from the FE nodal values w (flap) and
+ry = -dw/dx, cubic between nodes exactly as the elements interpolate them; at a hinge node the
+outboard slope adds the hinge rotation. The modal integrals (mass, stiffness, first moments) are
+taken with the FE matrices themselves.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ import scipy.linalg as sla
 from scipy.optimize import brentq
 
 from h9 import config
-from h9.flap.blade import FlapModes
+from h9.flap.blade import FlapModes, normalised
 from h9.linear import LinearSystem
 from h9.modes import solve as solve_modes
 from h9.structure.assembly import linear_system
@@ -119,18 +121,20 @@ def uniform_cantilever(flap_frequency: float, n_modes: int = 2, n_elements: int 
 
 
 def configured_blade(cfg: config.ModelConfig, speed_hz: float, n_modes: int = 2) -> FlapModes:
-    """The first ``n_modes`` flap modes (label F) of blade 1 of ``cfg`` at ``speed_hz`` (Hz).
+    """The first ``n_modes`` flap modes (label F) of one blade of ``cfg`` at ``speed_hz`` (Hz), hub fixed.
 
     Real mode shapes (phase-aligned on the tip flap deflection) form a Ritz basis, so mass and stiffness
     are the projected FE matrices. Their torsion, averaged over the span with the hover lift weight r^2,
     is the built-in pitch-flap coupling (it carries delta3 through the skewed flap hinge).
     """
-    if cfg.kind != "blade" or cfg.blade is None:
-        raise ValueError("configured_blade needs a blade model ([blade] without [fuselage])")
+    if cfg.blade is None:
+        raise ValueError("configured_blade needs a model with a [blade] section")
     if not speed_hz > 0:
         raise ValueError(f"speed_hz must be positive, got {speed_hz}")
-    system = linear_system(cfg.replace(**{"rotor.n_blades": 1}), speed_hz)
-    modes = solve_modes(system)
+    data = config.to_dict(cfg)
+    one_blade = config.from_dict({"name": cfg.name, "blade": data["blade"], "rotor": {**data["rotor"], "n_blades": 1}})
+    system = linear_system(one_blade, speed_hz)
+    modes = solve_modes(system, n_modes=min(system.n_dof, 6 * n_modes + 6))
     flap = [i for i, lab in enumerate(modes.labels) if lab.endswith(".F") and modes.frequency_hz[i] > 0]
     if len(flap) < n_modes:
         raise ValueError(f"the blade has only {len(flap)} flap modes, asked for {n_modes}")
@@ -206,8 +210,8 @@ def _flap_modes(vec: np.ndarray, m: np.ndarray, k: np.ndarray, system: LinearSys
         _, rx = _nodal(vec, system, "rx", hinge, 0)
         r = x / radius
         coupling = 3.0 * np.trapezoid(rx * r**2, r, axis=1)
-    return FlapModes(
+    return normalised(FlapModes(
         breakpoints=x / radius, hermite=hermite, mass=0.5 * (mass + mass.T),
         stiffness=0.5 * (stiffness + stiffness.T), shear_mass=radius * (vec.T @ m @ unit) / inertia,
         moment_mass=(vec.T @ m @ rigid) / inertia, pitch_ratio=ratio, pitch_coupling=coupling, source=source,
-    )
+    ))

@@ -1,0 +1,190 @@
+"""Python API of the flap-response module: derivative sweeps, a Results object, argument parsing.
+
+>>> from h9.flap import derivatives
+>>> res = derivatives(P=[float("inf")], gamma=[5.0], mu=[0.0])
+>>> round(res.records[0]["CT_theta0"], 4)  # B^3 / 6 with tip loss B = 0.97
+0.1521
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import math
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from h9.config import ModelConfig
+from h9.flap.aero import Aerodynamics
+from h9.flap.balance import Response, solve
+from h9.flap.blade import FlapModes
+
+LOADS = ("CT", "CL", "CM")
+INPUTS = ("theta0", "theta_s", "theta_c", "alpha_c")
+DERIVATIVES = tuple(f"{load}_{x}" for load in LOADS for x in INPUTS)
+"""The 12 response derivatives of Appendix C, per rad, per blade (C / (sigma a))."""
+KEYS = ("P", "gamma", "mu", "theta_q", *DERIVATIVES)
+
+
+def parse_list(text: str, name: str) -> list[float]:
+    """``"a,b,c"`` or ``"START:STOP:STEP"`` (STOP included) -> floats; ``inf`` / ``-inf`` allowed.
+
+    Raises ValueError naming ``name`` on bad input.
+    """
+    text = text.strip()
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if not (math.isfinite(start) and math.isfinite(stop) and math.isfinite(step)) or step <= 0 \
+                    or stop < start:
+                raise ValueError
+            n = int(math.floor((stop - start) / step + 1e-9))
+            return [round(start + k * step, 12) for k in range(n + 1)]
+        values = [float(p) for p in text.split(",")]
+    except ValueError:
+        raise ValueError(f"{name}: expected a comma list or START:STOP:STEP (STEP > 0), got {text!r}") from None
+    if not values or any(math.isnan(v) for v in values):
+        raise ValueError(f"{name}: expected numbers, got {text!r}")
+    return values
+
+
+@dataclass
+class FlapResults:
+    """Response derivatives of a sweep: one record per parameter combination (keys :data:`KEYS`).
+
+    ``responses[i]`` holds the full harmonics (modal coordinates, CT, CL, CM, root loads) of record i.
+    """
+
+    records: list[dict[str, float]]
+    responses: list[Response] = field(repr=False)
+    settings: dict[str, object] = field(default_factory=dict)
+
+    def to_json(self) -> str:
+        return json.dumps({**self.settings, "results": [_json_safe(r) for r in self.records]}, indent=1)
+
+    def to_csv(self) -> str:
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=list(KEYS), lineterminator="\n", extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(self.records)
+        return buf.getvalue()
+
+    def save(self, path: str | Path) -> Path:
+        """Write ``.json`` or ``.csv`` (by suffix)."""
+        path = Path(path)
+        if path.suffix not in (".json", ".csv"):
+            raise ValueError(f"save: use a .json or .csv file name, got {path.name}")
+        path.write_text(self.to_json() if path.suffix == ".json" else self.to_csv())
+        return path
+
+    def plot(self, path: str | Path | None = None, title: str = "") -> object:
+        """The 12 derivatives over mu, one line per (P, gamma, theta_q); saved to ``path`` if given."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(3, 4, figsize=(14, 8.5), sharex=True)
+        groups: dict[tuple[float, float, float], list[dict[str, float]]] = {}
+        for rec in self.records:
+            groups.setdefault((rec["P"], rec["gamma"], rec["theta_q"]), []).append(rec)
+        for (p, g, q), recs in groups.items():
+            recs = sorted(recs, key=lambda r: r["mu"])
+            mu = [r["mu"] for r in recs]
+            for ax, key in zip(axes.ravel(), DERIVATIVES):
+                ax.plot(mu, [r[key] for r in recs], marker=".", label=f"P={p:g}, γ={g:g}, θq={q:g}")
+        for ax, key in zip(axes.ravel(), DERIVATIVES):
+            ax.set_title(key, fontsize=9)
+            ax.grid(alpha=0.3)
+        for ax in axes[-1]:
+            ax.set_xlabel("advance ratio μ")
+        axes[0, 0].legend(fontsize=7)
+        fig.suptitle(title or "flap response derivatives (per rad, per blade)")
+        fig.tight_layout()
+        if path is not None:
+            fig.savefig(path, dpi=110)
+            plt.close(fig)
+        return fig
+
+
+def _json_safe(rec: dict[str, float]) -> dict[str, float | str]:
+    return {k: (v if math.isfinite(v) else ("inf" if v > 0 else "-inf")) for k, v in rec.items()}
+
+
+def _record(p: float, gamma: float, mu: float, theta_q: float, resp: Response) -> dict[str, float]:
+    d = resp.derivatives()
+    return {"P": p, "gamma": gamma, "mu": mu, "theta_q": theta_q, **{k: d[k] for k in DERIVATIVES}}
+
+
+def _check(name: str, values: Iterable[float], ok: Callable[[float], bool], what: str) -> None:
+    for v in values:
+        if not ok(v):
+            raise ValueError(f"{name}: {what}, got {v:g}")
+
+
+def derivatives(P: Sequence[float], gamma: Sequence[float], mu: Sequence[float],
+                theta_q: Sequence[float] = (0.0,), *, n_modes: int = 2, n_harmonics: int = 3, n_points: int = 32,
+                aero: Aerodynamics | None = None, n_elements: int = 32) -> FlapResults:
+    """Appendix C derivatives of the uniform cantilever blade for every combination of the inputs.
+
+    ``P``: first rotating flap frequency per rev (>= 1; ``inf`` = no flapping); ``gamma``: Lock number;
+    ``mu``: advance ratio; ``theta_q``: pitch-flap coupling of mode 1 (theta_q2 = 0.16 theta_q1; may be
+    -inf). Blade modes come from h9's FE beam (:func:`h9.flap.blade_modes.uniform_cantilever`).
+    """
+    from h9.flap.blade_modes import uniform_cantilever
+
+    _check("P", P, lambda v: v >= 1.0, "must be >= 1 (or inf)")
+    _check("gamma", gamma, lambda v: 0 < v < math.inf, "must be positive and finite")
+    _check("mu", mu, lambda v: 0 <= v < math.inf, "must be >= 0 and finite")
+    _check("theta_q", theta_q, lambda v: v < math.inf, "must be finite or -inf")
+    if not 1 <= n_modes <= 5:
+        raise ValueError(f"modes: must be 1..5, got {n_modes}")
+    if not 1 <= n_harmonics < n_points // 2:
+        raise ValueError(f"harmonics: must be 1..{n_points // 2 - 1}, got {n_harmonics}")
+    records, responses = [], []
+    for p, g, q, m in itertools.product(P, gamma, theta_q, mu):
+        modes = None if math.isinf(p) else uniform_cantilever(float(p), n_modes, n_elements)
+        resp = solve(modes, g, m, q, n_harmonics=n_harmonics, n_points=n_points, aero=aero)
+        records.append(_record(p, g, m, q, resp))
+        responses.append(resp)
+    return FlapResults(records, responses, {"blade": "uniform cantilever (FEM)", "modes": n_modes,
+                                            "harmonics": n_harmonics, "azimuth_points": n_points})
+
+
+def lock_number(cfg: ModelConfig, air_density_kg_m3: float = 1.225, lift_slope_per_rad: float = 5.73) -> float:
+    """gamma = rho a c R^4 / I_b of the configured blade (chord = blade width, I_b = m R^3 / 3, uniform)."""
+    if cfg.blade is None:
+        raise ValueError("lock_number needs a [blade] section")
+    b = cfg.blade
+    inertia = b.mass_per_length_kg_m * b.length_m**3 / 3.0
+    return air_density_kg_m3 * lift_slope_per_rad * b.width_m * b.length_m**4 / inertia
+
+
+def blade_derivatives(cfg: ModelConfig, speed_hz: float, mu: Sequence[float], *, gamma: float | None = None,
+                      n_modes: int = 2, n_harmonics: int = 3, n_points: int = 32,
+                      aero: Aerodynamics | None = None) -> tuple[FlapResults, FlapModes]:
+    """Derivatives of a configured blade (e.g. the H9's) over ``mu``, with its own FE flap modes.
+
+    ``gamma`` defaults to :func:`lock_number` (sea-level air, a = 5.73). The record's ``P`` is the
+    blade's first flap frequency per rev, ``theta_q`` its built-in coupling of mode 1 (delta3, torsion).
+    """
+    from h9.flap.blade_modes import configured_blade
+
+    modes = configured_blade(cfg, speed_hz, n_modes)
+    g = lock_number(cfg) if gamma is None else gamma
+    _check("mu", mu, lambda v: 0 <= v < math.inf, "must be >= 0 and finite")
+    p, q = float(modes.frequencies[0]), float(modes.pitch_coupling[0])
+    responses = [solve(modes, g, m, 0.0, n_harmonics=n_harmonics, n_points=n_points, aero=aero) for m in mu]
+    records = [_record(p, g, m, q, r) for m, r in zip(mu, responses)]
+    settings = {"blade": modes.source, "speed_hz": speed_hz, "modes": n_modes, "harmonics": n_harmonics,
+                "flap_frequencies_per_rev": np.round(modes.frequencies, 6).tolist(),
+                "pitch_coupling": np.round(modes.pitch_coupling, 6).tolist()}
+    return FlapResults(records, responses, settings), modes
