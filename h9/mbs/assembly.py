@@ -1,0 +1,125 @@
+"""Exudyn model of a configuration, linearized about the rotating equilibrium, as a LinearSystem.
+
+``linear_system(cfg, speed_hz)`` builds
+
+* ``cfg.kind == "blade"``: ``rotor.n_blades`` blades on a hub turning at constant speed about a
+  fixed axis (the hub angle is a prescribed motion, so the blade equations are those of the
+  rotating frame);
+* ``cfg.kind == "helicopter"``: the free H9 of :mod:`h9.mbs.helicopter`.
+
+The reference state is the undeformed rotor turning at Omega = 2 pi speed_hz. Two equilibria:
+
+* ``"nominal"`` (the paper's): nominal forces, the negative generalized forces at the reference
+  state, are applied on every blade coordinate (centrifugal tension on the axial joints, propeller
+  moments on the torsion joints and the skewed flap hinge), so the undeformed state is an
+  equilibrium; the matrices are the Jacobian there;
+* ``"deformed"``: no nominal forces; a static solve (velocity terms included) finds the
+  centrifugally stretched and untwisted steady state, and the system is linearized there.
+
+The frozen matrices are Exudyn's numerical Jacobian (settings in :mod:`h9.mbs.tree`); GYRBLAD's
+element-wise tension (``blade.tension = "midpoint"``) is added as a constant correction.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import exudyn as exu
+import numpy as np
+
+from h9.config import ModelConfig
+from h9.linear import LinearSystem
+from h9.mbs import blade as blade_chain
+from h9.mbs.tree import Joint, Tree, build, linearize, simulation_settings
+
+Equilibrium = Literal["nominal", "deformed"]
+
+
+def blade_azimuths(cfg: ModelConfig) -> tuple[float, ...]:
+    """Azimuth (rad) of every blade, blade 1 at rotor.azimuth_deg, the others following at 2 pi / n."""
+    n = cfg.rotor.n_blades
+    return tuple(np.deg2rad(cfg.rotor.azimuth_deg) + 2.0 * np.pi * k / n for k in range(n))
+
+
+def add_rotor(cfg: ModelConfig, omega: float, joints: list[Joint], hub: int) -> None:
+    """Append the blades, at their azimuths, to the hub link ``hub`` (whose frame's z is the rotor axis)."""
+    h = joints[hub]
+    for k, psi in enumerate(blade_azimuths(cfg)):
+        joints += blade_chain.blade_joints(cfg.blade, cfg.rotor, omega, k, hub, len(joints), h, psi)
+
+
+def fixed_hub_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
+    """Hub driven at omega about the global z axis, with the blades on it."""
+    joints = [Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), driven_speed=omega)]
+    add_rotor(cfg, omega, joints, 0)
+    return joints
+
+
+def tension_correction(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
+    """Midpoint-tension stiffness correction over all joints (zero for tension = 'exact')."""
+    n = len(joints)
+    dK = np.zeros((n, n))
+    blades = np.array([j.blade for j in joints])
+    for k, psi in enumerate(blade_azimuths(cfg)):
+        idx = np.flatnonzero(blades == k)
+        hub = joints[joints[idx[0]].parent]
+        frame = hub.frame @ blade_chain.rot_z(psi)
+        dK[np.ix_(idx, idx)] = blade_chain.tension_correction(cfg.blade, omega, [joints[i] for i in idx], frame)
+    return dK
+
+
+def equilibrium_state(tree: Tree, equilibrium: Equilibrium) -> np.ndarray:
+    """Coordinates of the linearization state; for 'nominal' the nominal forces are set on the blade joints."""
+    blade = np.array([j.blade >= 0 for j in tree.joints])
+    if equilibrium == "nominal":
+        f = tree.residual()
+        tree.set_parameter("jointForceVector", np.where(blade, -f, 0.0))
+        return np.zeros(tree.n)
+    if equilibrium != "deformed":
+        raise ValueError(f"unknown equilibrium {equilibrium!r}; use 'nominal' or 'deformed'")
+    driven = np.array([j.driven_speed is not None for j in tree.joints])
+    stiffness = np.array([j.stiffness for j in tree.joints])
+    tree.set_parameter("jointPControlVector", np.where(driven, 1e12, stiffness))
+    sim = simulation_settings()
+    sim.staticSolver.newton.relativeTolerance = 1e-12
+    sim.staticSolver.newton.absoluteTolerance = 1e-6
+    sim.staticSolver.numberOfLoadSteps = 1
+    ok = tree.mbs.SolveStatic(sim)
+    if not ok:
+        raise RuntimeError("static solve for the centrifugally deformed steady state failed")
+    q = np.array(tree.mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Current))
+    tree.set_parameter("jointPControlVector", stiffness)
+    return q
+
+
+def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = "nominal") -> LinearSystem:
+    """Frozen linear system of ``cfg`` at main-rotor speed ``speed_hz`` (Hz)."""
+    omega = 2.0 * np.pi * speed_hz
+    if cfg.kind == "blade":
+        joints = fixed_hub_joints(cfg, omega)
+    elif cfg.kind == "helicopter":
+        from h9.mbs.helicopter import helicopter_joints
+
+        joints = helicopter_joints(cfg, omega)
+    else:
+        raise ValueError(f"the Exudyn side has no model of kind {cfg.kind!r}")
+    tree = build(joints)
+    q = equilibrium_state(tree, equilibrium)
+    M, D, K = linearize(tree, q)
+    free = [i for i, j in enumerate(joints) if j.driven_speed is None]
+    K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
+    sel = [joints[i] for i in free]
+    return LinearSystem(
+        M=0.5 * (M + M.T),
+        D=D,
+        K=K,
+        dof_labels=tuple(j.label for j in sel),
+        dof_family=tuple(j.family for j in sel),
+        blade_index=np.array([j.blade for j in sel]),
+        blade_dof=np.array([j.blade_dof for j in sel]),
+        dof_position_m=np.array([j.radius_m for j in sel]),
+        omega_rad_s=omega,
+        blade_azimuths_rad=blade_azimuths(cfg),
+        meta={"method": "mbs", "equilibrium": equilibrium, "tension": cfg.blade.tension,
+              "n_segments": cfg.blade.n_segments, "coordinates": q[free]},
+    )

@@ -1,0 +1,225 @@
+"""The elastic blade as a chain of rigid segments joined by elastic joints (kinematic-tree joints).
+
+Stations: a uniform grid of ``n_segments`` segments from the rotation axis, plus the hinge and
+pitch-bearing positions when they fall between grid points. Every station carries, in order,
+
+* the flap hinge (free, axis (sin d3, cos d3, 0) in the rotor plane) or the lag hinge (free,
+  about the rotor axis) when one sits there;
+* an elastic set: axial (prismatic x), torsion (revolute x), flap (revolute about the section's
+  chord axis y) and lag (revolute about the section's thickness axis z). Each spring is the
+  inverse of the flexibility integral over the station's cell (half-way to the neighbouring
+  stations; the root cell starts at x = 0, the last one ends half a segment inside the tip), which
+  makes the chain converge at second order at the boundaries and at fourth order inside. At the
+  pitch bearing the bending pair is split: the inboard half-cell in the unpitched axes, the
+  outboard half-cell in the axes turned by alpha0.
+
+Each segment is a rigid body with the blade's mass per length and the section's rotary inertias;
+the propeller moment and the centrifugal stiffening therefore come from the segments' inertia,
+and the chain's geometric stiffness is that of the exact tension. The trapeze effect is in the
+torsion springs. For ``tension = "midpoint"`` the element-wise GYRBLAD tension is reproduced by
+the constant geometric-stiffness correction :func:`tension_correction`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from h9.config import BladeConfig, RotorConfig
+from h9.mbs import section
+from h9.mbs.tree import Joint
+
+
+def rot_x(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_z(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+_FAMILY = {"rx": "T", "ry": "F", "rz": "L"}
+
+
+def _rotation_compliance(c: dict[str, float]) -> np.ndarray:
+    """3x3 rotational flexibility (rad/(N m)) of a cell in section axes: torsion, flap, lag."""
+    return np.diag([c["rx"], c["ry"], c["rz"]])
+
+
+def _frame_with_x(n: np.ndarray) -> np.ndarray:
+    """A right-handed orthonormal frame whose x axis is the unit vector n."""
+    n = n / np.linalg.norm(n)
+    helper = np.eye(3)[int(np.argmin(np.abs(n)))]
+    y = np.cross(helper, n)
+    y /= np.linalg.norm(y)
+    return np.column_stack([n, y, np.cross(n, y)])
+
+
+def _elastic_rotations(C: np.ndarray, hinge: np.ndarray | None) -> list[tuple[str, np.ndarray, float]]:
+    """Elastic rotation joints (name, axis in section axes, stiffness) equivalent to flexibility C.
+
+    Without a hinge: the principal axes of C. With a free hinge about ``hinge`` in series, only
+    moments normal to the hinge axis are carried: the principal axes of C projected on that plane.
+    Each joint is named after the section axis (rx torsion, ry flap, rz lag) it is closest to.
+    """
+    if hinge is None:
+        basis = np.eye(3)
+    else:
+        h = hinge / np.linalg.norm(hinge)
+        u, _, _ = np.linalg.svd(np.eye(3) - np.outer(h, h))
+        basis = u[:, :2]
+    flex, vec = np.linalg.eigh(basis.T @ C @ basis)
+    out = []
+    for f, v in zip(flex, vec.T):
+        d = basis @ v
+        i = int(np.argmax(np.abs(d)))
+        out.append((("rx", "ry", "rz")[i], d * np.sign(d[i]), 1.0 / f))
+    return sorted(out, key=lambda t: t[0])
+
+
+CLAMP_OFFSET = 0.4
+"""Grid offset (in segments) of the stations of a blade clamped at x = 0 without hinges.
+
+A chain whose first joint sits on the clamp (offset 0) is second-order accurate with a large
+error constant (cantilever: -0.011 % on the first mode, -0.115 % on the fifth at 64 segments);
+with the first joint half a segment out it is +0.006 % / +0.057 %. At 0.4 segments the error
+constant nearly vanishes (|error| < 0.0015 % on the first eight modes at 64 segments; see the
+segment-convergence test). With hinges the grid starts at x = 0 so the hinges lie on it.
+"""
+
+
+def stations(blade: BladeConfig) -> np.ndarray:
+    """Radial positions (m) of the elastic joint stations, innermost first."""
+    L = blade.length_m
+    hinged = blade.flap_hinge_m is not None or blade.lag_hinge_m is not None
+    offset = 0.0 if hinged else CLAMP_OFFSET
+    grid = L * (np.arange(blade.n_segments) + offset) / blade.n_segments
+    extra = [x for x in (blade.flap_hinge_m, blade.lag_hinge_m, blade.pitch_bearing_m) if x is not None]
+    pts = np.concatenate([grid, extra])
+    pts = np.unique(np.round(pts, 12))
+    return pts
+
+
+def _segment_inertia(blade: BladeConfig, length: float, frame: np.ndarray) -> np.ndarray:
+    """Inertia (kg m^2, global axes) of a rigid segment about its centre, section axes = frame."""
+    rho = blade.density_kg_m3
+    m = blade.mass_per_length_kg_m * length
+    Iy, Iz = blade.inertia_flap_m4, blade.inertia_lag_m4
+    local = np.diag([rho * (Iy + Iz) * length, rho * Iy * length + m * length**2 / 12.0,
+                     rho * Iz * length + m * length**2 / 12.0])
+    return frame @ local @ frame.T
+
+
+def blade_joints(
+    blade: BladeConfig,
+    rotor: RotorConfig,
+    omega: float,
+    k: int,
+    parent: int,
+    first: int,
+    hub: Joint,
+    azimuth: float,
+) -> list[Joint]:
+    """Joints of blade k (0-based) at ``azimuth`` (rad) on the hub link ``parent``; global indices from ``first``.
+
+    The piece of blade inboard of the first station (clamped blades) is attached rigidly to ``hub``.
+    """
+    hub_position, hub_frame = hub.position, hub.frame
+    B = hub_frame @ rot_z(azimuth)
+    pitch = np.deg2rad(rotor.pitch_deg)
+    P = B @ rot_x(pitch)
+    bearing = blade.pitch_bearing_m if blade.pitch_bearing_m is not None else -1.0
+    L = blade.length_m
+    s = stations(blade)
+    ends = np.concatenate([s[1:], [L]])
+    cells = np.concatenate([[0.0], 0.5 * (s[1:] + s[:-1]), [0.5 * (s[-1] + L)]])
+    joints: list[Joint] = []
+    frame0 = P if bearing < 0 else B
+    hub.add_body(blade.mass_per_length_kg_m * s[0], hub_position + B[:, 0] * 0.5 * s[0],
+                 _segment_inertia(blade, s[0], frame0))
+
+    def add(label, family, kind, axis, x, frame, stiffness=0.0):
+        idx = first + len(joints)
+        joints.append(
+            Joint(
+                label=f"b{k + 1}.{label}",
+                family=family,
+                kind=kind,
+                axis=axis,
+                parent=parent if not joints else idx - 1,
+                position=hub_position + B[:, 0] * x,
+                frame=frame,
+                stiffness=stiffness,
+                blade=k,
+                blade_dof=len(joints),
+                radius_m=x,
+            )
+        )
+
+    d3 = np.deg2rad(rotor.delta3_deg)
+    hinges = {}
+    if blade.flap_hinge_m is not None:
+        hinges[round(blade.flap_hinge_m, 12)] = ("flap_hinge", "F", np.array([np.sin(d3), np.cos(d3), 0.0]))
+    if blade.lag_hinge_m is not None:
+        if round(blade.lag_hinge_m, 12) in hinges:
+            raise ValueError("flap and lag hinge at the same radius are not supported")
+        hinges[round(blade.lag_hinge_m, 12)] = ("lag_hinge", "L", np.array([0.0, 0.0, 1.0]))
+    rot_pitch = rot_x(pitch)
+    for i, (x, a, b) in enumerate(zip(s, cells[:-1], cells[1:])):
+        outboard = x >= bearing - 1e-12
+        frame = P if outboard else B
+        hinge = hinges.get(round(x, 12))
+        if hinge is not None:
+            label, family, axis = hinge
+            axis = rot_pitch.T @ axis if outboard else axis  # section axes
+            add(label, family, "R", "x", x, _frame_with_x(frame @ axis))
+        if np.isclose(x, bearing):
+            ci = section.compliances(blade, omega, a, x, blade.tension, b - a)
+            co = section.compliances(blade, omega, x, b, blade.tension, b - a)
+            C = rot_pitch.T @ _rotation_compliance(ci) @ rot_pitch + _rotation_compliance(co)
+            cu = ci["u"] + co["u"]
+        else:
+            c = section.compliances(blade, omega, a, b, blade.tension, b - a)
+            C, cu = _rotation_compliance(c), c["u"]
+        add(f"s{i}.u", "S", "P", "x", x, frame, 1.0 / cu)
+        for name, direction, k_rot in _elastic_rotations(C, None if hinge is None else axis):
+            add(f"s{i}.{name}", _FAMILY[name], "R", "x", x, _frame_with_x(frame @ direction), k_rot)
+        seg = joints[-1]
+        length = ends[i] - x
+        seg.mass = blade.mass_per_length_kg_m * length
+        seg.com = hub_position + B[:, 0] * (x + 0.5 * length)
+        seg.inertia = _segment_inertia(blade, length, frame)
+    return joints
+
+
+def tension_correction(blade: BladeConfig, omega: float, joints: list[Joint], frame: np.ndarray) -> np.ndarray:
+    """Stiffness (blade joints x blade joints) turning the chain's exact tension into GYRBLAD's midpoint tension.
+
+    The chain's geometric stiffness is (1/2) sum_seg int N_exact (v'^2 + w'^2) dx with constant
+    slopes per segment; this adds (1/2) sum_seg int (N_mid - N_exact) dx (v'^2 + w'^2), the slopes
+    (v', w') of a segment relative to the blade frame being sum over the revolute joints inboard of
+    it of (a_z, -a_y) q_j, with a_j the joint axis in blade axes ``frame``.
+    """
+    n = len(joints)
+    dK = np.zeros((n, n))
+    if blade.tension != "midpoint" or omega == 0.0:
+        return dK
+    gv, gw = np.zeros(n), np.zeros(n)
+    L = blade.length_m
+    segs = [i for i, j in enumerate(joints) if j.mass > 0]
+    ends = [joints[i].radius_m for i in segs[1:]] + [L]
+    for i, j in enumerate(joints):
+        if j.kind == "R":
+            a = frame.T @ j.axis_vector
+            gv[i], gw[i] = a[2], -a[1]
+        if j.mass > 0:
+            lo, hi = j.radius_m, ends[segs.index(i)]
+            dn = section.integrate(
+                blade,
+                lambda x: section.tension(blade, omega, x, "midpoint") - section.tension(blade, omega, x, "exact"),
+                lo,
+                hi,
+            )
+            dK += dn * (np.outer(gv, gv) + np.outer(gw, gw))
+    return dK

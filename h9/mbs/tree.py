@@ -1,0 +1,179 @@
+"""A kinematic tree described in global reference coordinates, built as an Exudyn ObjectKinematicTree.
+
+Every :class:`Joint` is one coordinate and one link (rigid body, possibly massless) that moves with
+it. Positions, frames, centres of mass and inertias are given in the global (inertial) frame at the
+reference state (all joint coordinates zero); :func:`build` converts them into the parent-relative
+offsets and transformations Exudyn wants. Units: m, kg, kg m^2, N/m or N m/rad, rad/s.
+
+Linearization (:func:`linearize`) is Exudyn's numerical Jacobian of the nonlinear equations of
+motion at the reference state, with the velocities of the driven joints set. Driven joints
+(constant-speed drives: main-rotor hub on a fixed support, tail-rotor spin) are prescribed motions:
+their rows and columns are removed from M, D, K.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import exudyn as exu
+import numpy as np
+
+Axis = Literal["x", "y", "z"]
+
+RELATIVE_EPSILON = 1e-6
+"""Finite-difference step of Exudyn's numerical Jacobian, relative to max(|q|, MINIMUM_COORDINATE)."""
+MINIMUM_COORDINATE = 1e-2
+"""Coordinate size (m or rad) below which the step is RELATIVE_EPSILON * MINIMUM_COORDINATE = 1e-8."""
+
+
+@dataclass
+class Joint:
+    """One joint coordinate and the link it carries (global reference coordinates)."""
+
+    label: str
+    family: str
+    kind: Literal["P", "R"]
+    axis: Axis
+    parent: int
+    position: np.ndarray
+    frame: np.ndarray
+    """3x3, columns are the joint frame's axes in global coordinates"""
+    stiffness: float = 0.0
+    blade: int = -1
+    blade_dof: int = -1
+    radius_m: float = float("nan")
+    driven_speed: float | None = None
+    """rad/s (or m/s) of a constant-speed drive; the coordinate is removed from the linear system"""
+    mass: float = 0.0
+    com: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+    """about the centre of mass, global axes"""
+
+    @property
+    def axis_vector(self) -> np.ndarray:
+        return self.frame[:, "xyz".index(self.axis)]
+
+    def add_body(self, mass: float, com: np.ndarray, inertia: np.ndarray) -> None:
+        """Rigidly attach a body (mass kg, centre m, inertia about its centre kg m^2, global axes)."""
+        total = self.mass + mass
+        if total == 0.0:
+            return
+        c = (self.mass * self.com + mass * com) / total
+        self.inertia = self.inertia + inertia + _steiner(self.mass, self.com - c) + _steiner(mass, com - c)
+        self.mass, self.com = total, c
+
+
+def _steiner(mass: float, d: np.ndarray) -> np.ndarray:
+    """Parallel-axis term m (|d|^2 I - d d^T)."""
+    return mass * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
+
+
+_TYPES = {
+    ("P", "x"): exu.JointType.PrismaticX,
+    ("P", "y"): exu.JointType.PrismaticY,
+    ("P", "z"): exu.JointType.PrismaticZ,
+    ("R", "x"): exu.JointType.RevoluteX,
+    ("R", "y"): exu.JointType.RevoluteY,
+    ("R", "z"): exu.JointType.RevoluteZ,
+}
+
+
+def simulation_settings() -> exu.SimulationSettings:
+    """Quiet settings with the documented finite-difference parameters."""
+    s = exu.SimulationSettings()
+    nd = s.staticSolver.newton.numericalDifferentiation
+    nd.relativeEpsilon = RELATIVE_EPSILON
+    nd.minimumCoordinateSize = MINIMUM_COORDINATE
+    s.staticSolver.verboseMode = 0
+    s.solutionSettings.writeSolutionToFile = False
+    return s
+
+
+@dataclass
+class Tree:
+    """An Exudyn system holding one kinematic tree, and the joint table it was built from."""
+
+    joints: list[Joint]
+    system: exu.SystemContainer
+    mbs: exu.MainSystem
+    node: int
+    obj: int
+
+    @property
+    def n(self) -> int:
+        return len(self.joints)
+
+    def velocities(self) -> np.ndarray:
+        return np.array([j.driven_speed or 0.0 for j in self.joints])
+
+    def residual(self, q: np.ndarray | None = None) -> np.ndarray:
+        """Generalized forces (RHS of M q'' = f) at coordinates q (default 0) and the drive speeds."""
+        sd = self.mbs.systemData
+        sd.SetODE2Coordinates(np.zeros(self.n) if q is None else q, exu.ConfigurationType.Initial)
+        solver = exu.MainSolverStatic()
+        sim = simulation_settings()
+        solver.InitializeSolver(self.mbs, sim)
+        solver.ComputeODE2RHS(self.mbs)
+        f = np.array(solver.GetSystemResidual())[: self.n]
+        solver.FinalizeSolver(self.mbs, sim)
+        return f
+
+    def set_parameter(self, name: str, value: np.ndarray) -> None:
+        self.mbs.SetObjectParameter(self.obj, name, np.asarray(value, dtype=float))
+
+
+def build(joints: list[Joint]) -> Tree:
+    """An assembled Exudyn system with one ObjectKinematicTree; joint springs as P control."""
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    n = len(joints)
+    offsets, transforms, coms, inertias = [], [], [], []
+    for j in joints:
+        if j.parent >= 0:
+            p = joints[j.parent]
+            r_p, x_p = p.frame, p.position
+        else:
+            r_p, x_p = np.eye(3), np.zeros(3)
+        offsets.append(r_p.T @ (j.position - x_p))
+        transforms.append(r_p.T @ j.frame)
+        coms.append(j.frame.T @ (j.com - j.position))
+        inertias.append(j.frame.T @ j.inertia @ j.frame)
+    zeros = [0.0] * n
+    node = mbs.AddNode(
+        exu.itemInterface.NodeGenericODE2(
+            referenceCoordinates=zeros,
+            initialCoordinates=zeros,
+            initialCoordinates_t=[j.driven_speed or 0.0 for j in joints],
+            numberOfODE2Coordinates=n,
+        )
+    )
+    obj = mbs.AddObject(
+        exu.itemInterface.ObjectKinematicTree(
+            nodeNumber=node,
+            jointTypes=[_TYPES[(j.kind, j.axis)] for j in joints],
+            linkParents=[j.parent for j in joints],
+            jointTransformations=exu.Matrix3DList(transforms),
+            jointOffsets=exu.Vector3DList(offsets),
+            linkInertiasCOM=exu.Matrix3DList(inertias),
+            linkCOMs=exu.Vector3DList(coms),
+            linkMasses=[j.mass for j in joints],
+            jointForceVector=zeros,
+            jointPositionOffsetVector=zeros,
+            jointVelocityOffsetVector=zeros,
+            jointPControlVector=[j.stiffness for j in joints],
+            jointDControlVector=zeros,
+        )
+    )
+    mbs.Assemble()
+    return Tree(joints, sc, mbs, node, obj)
+
+
+def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and drive speeds."""
+    sd = tree.mbs.systemData
+    sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
+    M, K, D = tree.mbs.ComputeLinearizedSystem(simulation_settings())
+    free = np.array([j.driven_speed is None for j in tree.joints])
+    sel = np.ix_(free, free)
+    return np.asarray(M)[sel], np.asarray(D)[sel], np.asarray(K)[sel]
