@@ -29,43 +29,11 @@ import numpy as np
 
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
-from h9.mbs import blade as blade_chain
-from h9.mbs.tree import Joint, Tree, build, linearize, simulation_settings
+from h9.mbs.helicopter import helicopter_joints
+from h9.mbs.rotor import blade_azimuths, fixed_hub_joints, tension_correction
+from h9.mbs.tree import Tree, build, linearize, simulation_settings
 
 Equilibrium = Literal["nominal", "deformed"]
-
-
-def blade_azimuths(cfg: ModelConfig) -> tuple[float, ...]:
-    """Azimuth (rad) of every blade, blade 1 at rotor.azimuth_deg, the others following at 2 pi / n."""
-    n = cfg.rotor.n_blades
-    return tuple(np.deg2rad(cfg.rotor.azimuth_deg) + 2.0 * np.pi * k / n for k in range(n))
-
-
-def add_rotor(cfg: ModelConfig, omega: float, joints: list[Joint], hub: int) -> None:
-    """Append the blades, at their azimuths, to the hub link ``hub`` (whose frame's z is the rotor axis)."""
-    h = joints[hub]
-    for k, psi in enumerate(blade_azimuths(cfg)):
-        joints += blade_chain.blade_joints(cfg.blade, cfg.rotor, omega, k, hub, len(joints), h, psi)
-
-
-def fixed_hub_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
-    """Hub driven at omega about the global z axis, with the blades on it."""
-    joints = [Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), driven_speed=omega)]
-    add_rotor(cfg, omega, joints, 0)
-    return joints
-
-
-def tension_correction(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
-    """Midpoint-tension stiffness correction over all joints (zero for tension = 'exact')."""
-    n = len(joints)
-    dK = np.zeros((n, n))
-    blades = np.array([j.blade for j in joints])
-    for k, psi in enumerate(blade_azimuths(cfg)):
-        idx = np.flatnonzero(blades == k)
-        hub = joints[joints[idx[0]].parent]
-        frame = hub.frame @ blade_chain.rot_z(psi)
-        dK[np.ix_(idx, idx)] = blade_chain.tension_correction(cfg.blade, omega, [joints[i] for i in idx], frame)
-    return dK
 
 
 def equilibrium_state(tree: Tree, equilibrium: Equilibrium) -> np.ndarray:
@@ -77,7 +45,7 @@ def equilibrium_state(tree: Tree, equilibrium: Equilibrium) -> np.ndarray:
         return np.zeros(tree.n)
     if equilibrium != "deformed":
         raise ValueError(f"unknown equilibrium {equilibrium!r}; use 'nominal' or 'deformed'")
-    driven = np.array([j.driven_speed is not None for j in tree.joints])
+    driven = np.array([j.driven for j in tree.joints])
     stiffness = np.array([j.stiffness for j in tree.joints])
     tree.set_parameter("jointPControlVector", np.where(driven, 1e12, stiffness))
     sim = simulation_settings()
@@ -98,15 +66,13 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     if cfg.kind == "blade":
         joints = fixed_hub_joints(cfg, omega)
     elif cfg.kind == "helicopter":
-        from h9.mbs.helicopter import helicopter_joints
-
         joints = helicopter_joints(cfg, omega)
     else:
         raise ValueError(f"the Exudyn side has no model of kind {cfg.kind!r}")
     tree = build(joints)
     q = equilibrium_state(tree, equilibrium)
     M, D, K = linearize(tree, q)
-    free = [i for i, j in enumerate(joints) if j.driven_speed is None]
+    free = [i for i, j in enumerate(joints) if not j.driven]
     K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
     sel = [joints[i] for i in free]
     return LinearSystem(

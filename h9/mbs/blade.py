@@ -119,13 +119,15 @@ def blade_joints(
     parent: int,
     first: int,
     hub: Joint,
+    hub_position: np.ndarray,
     azimuth: float,
 ) -> list[Joint]:
-    """Joints of blade k (0-based) at ``azimuth`` (rad) on the hub link ``parent``; global indices from ``first``.
+    """Joints of blade k (0-based) at ``azimuth`` (rad) on the hub link ``parent`` (the Joint ``hub``), root at
+    ``hub_position``; global joint indices start at ``first``.
 
     The piece of blade inboard of the first station (clamped blades) is attached rigidly to ``hub``.
     """
-    hub_position, hub_frame = hub.position, hub.frame
+    hub_frame = hub.frame
     B = hub_frame @ rot_z(azimuth)
     pitch = np.deg2rad(rotor.pitch_deg)
     P = B @ rot_x(pitch)

@@ -43,8 +43,10 @@ class Joint:
     blade: int = -1
     blade_dof: int = -1
     radius_m: float = float("nan")
-    driven_speed: float | None = None
-    """rad/s (or m/s) of a constant-speed drive; the coordinate is removed from the linear system"""
+    speed: float = 0.0
+    """reference velocity of the coordinate, rad/s or m/s"""
+    driven: bool = False
+    """a constant-speed drive: the motion is prescribed and the coordinate left out of the linear system"""
     mass: float = 0.0
     com: np.ndarray = field(default_factory=lambda: np.zeros(3))
     inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
@@ -58,6 +60,7 @@ class Joint:
         """Rigidly attach a body (mass kg, centre m, inertia about its centre kg m^2, global axes)."""
         total = self.mass + mass
         if total == 0.0:
+            self.inertia = self.inertia + inertia
             return
         c = (self.mass * self.com + mass * com) / total
         self.inertia = self.inertia + inertia + _steiner(self.mass, self.com - c) + _steiner(mass, com - c)
@@ -105,10 +108,10 @@ class Tree:
         return len(self.joints)
 
     def velocities(self) -> np.ndarray:
-        return np.array([j.driven_speed or 0.0 for j in self.joints])
+        return np.array([j.speed for j in self.joints])
 
     def residual(self, q: np.ndarray | None = None) -> np.ndarray:
-        """Generalized forces (RHS of M q'' = f) at coordinates q (default 0) and the drive speeds."""
+        """Generalized forces (RHS of M q'' = f) at coordinates q (default 0) and the reference speeds."""
         sd = self.mbs.systemData
         sd.SetODE2Coordinates(np.zeros(self.n) if q is None else q, exu.ConfigurationType.Initial)
         solver = exu.MainSolverStatic()
@@ -144,7 +147,7 @@ def build(joints: list[Joint]) -> Tree:
         exu.itemInterface.NodeGenericODE2(
             referenceCoordinates=zeros,
             initialCoordinates=zeros,
-            initialCoordinates_t=[j.driven_speed or 0.0 for j in joints],
+            initialCoordinates_t=[j.speed for j in joints],
             numberOfODE2Coordinates=n,
         )
     )
@@ -170,10 +173,10 @@ def build(joints: list[Joint]) -> Tree:
 
 
 def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and drive speeds."""
+    """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and the reference speeds."""
     sd = tree.mbs.systemData
     sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
     M, K, D = tree.mbs.ComputeLinearizedSystem(simulation_settings())
-    free = np.array([j.driven_speed is None for j in tree.joints])
+    free = np.array([not j.driven for j in tree.joints])
     sel = np.ix_(free, free)
     return np.asarray(M)[sel], np.asarray(D)[sel], np.asarray(K)[sel]

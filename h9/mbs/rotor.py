@@ -1,0 +1,41 @@
+"""The main rotor: blades at their azimuths on a hub link, and the midpoint-tension correction."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from h9.config import ModelConfig
+from h9.mbs import blade as blade_chain
+from h9.mbs.tree import Joint
+
+
+def blade_azimuths(cfg: ModelConfig) -> tuple[float, ...]:
+    """Azimuth (rad) of every blade, blade 1 at rotor.azimuth_deg, the others following at 2 pi / n."""
+    n = cfg.rotor.n_blades
+    return tuple(np.deg2rad(cfg.rotor.azimuth_deg) + 2.0 * np.pi * k / n for k in range(n))
+
+
+def add_rotor(cfg: ModelConfig, omega: float, joints: list[Joint], hub: int, centre: np.ndarray) -> None:
+    """Append the blades at their azimuths to the hub link ``hub`` (frame z = rotor axis), centred at ``centre``."""
+    for k, psi in enumerate(blade_azimuths(cfg)):
+        joints += blade_chain.blade_joints(cfg.blade, cfg.rotor, omega, k, hub, len(joints), joints[hub], centre, psi)
+
+
+def fixed_hub_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
+    """Hub driven at omega about the global z axis, with the blades on it."""
+    joints = [Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), speed=omega, driven=True)]
+    add_rotor(cfg, omega, joints, 0, np.zeros(3))
+    return joints
+
+
+def tension_correction(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
+    """Midpoint-tension stiffness correction over all joints (zero for tension = 'exact')."""
+    n = len(joints)
+    dK = np.zeros((n, n))
+    blades = np.array([j.blade for j in joints])
+    for k, psi in enumerate(blade_azimuths(cfg)):
+        idx = np.flatnonzero(blades == k)
+        hub = joints[joints[idx[0]].parent]
+        frame = hub.frame @ blade_chain.rot_z(psi)
+        dK[np.ix_(idx, idx)] = blade_chain.tension_correction(cfg.blade, omega, [joints[i] for i in idx], frame)
+    return dK
