@@ -23,6 +23,7 @@ from h9.config import ModelConfig
 from h9.flap.aero import Aerodynamics
 from h9.flap.balance import Response, solve
 from h9.flap.blade import FlapModes
+from h9.flap.tables import Table
 
 LOADS = ("CT", "CL", "CM")
 INPUTS = ("theta0", "theta_s", "theta_c", "alpha_c")
@@ -68,7 +69,8 @@ class FlapResults:
     settings: dict[str, object] = field(default_factory=dict)
 
     def to_json(self) -> str:
-        return json.dumps({**self.settings, "results": [_json_safe(r) for r in self.records]}, indent=1)
+        """JSON text; P = inf and theta_q = -inf are written as Infinity / -Infinity (as Python's json reads them)."""
+        return json.dumps({**self.settings, "results": self.records}, indent=1)
 
     def to_csv(self) -> str:
         buf = io.StringIO()
@@ -113,10 +115,6 @@ class FlapResults:
             fig.savefig(path, dpi=110)
             plt.close(fig)
         return fig
-
-
-def _json_safe(rec: dict[str, float]) -> dict[str, float | str]:
-    return {k: (v if math.isfinite(v) else ("inf" if v > 0 else "-inf")) for k, v in rec.items()}
 
 
 def _record(p: float, gamma: float, mu: float, theta_q: float, resp: Response) -> dict[str, float]:
@@ -188,3 +186,20 @@ def blade_derivatives(cfg: ModelConfig, speed_hz: float, mu: Sequence[float], *,
                 "flap_frequencies_per_rev": np.round(modes.frequencies, 6).tolist(),
                 "pitch_coupling": np.round(modes.pitch_coupling, 6).tolist()}
     return FlapResults(records, responses, settings), modes
+
+
+def reproduce(table: Table, **options: object) -> np.ndarray:
+    """h9's values on the grid of a report table (same shape as ``table.values``).
+
+    ``options`` go to :func:`derivatives` (n_modes, n_harmonics, aero ...); the defaults are the
+    report's Appendix C model.
+    """
+    out = np.empty(table.values.shape)
+    for i, row in enumerate(table.rows):
+        if table.row_name == "P":
+            p, q = float(row), table.fixed["theta_q"]
+        else:
+            p, q = table.fixed["P"], float(row)
+        res = derivatives([p], [table.gamma], list(table.mu), [q], **options)  # type: ignore[arg-type]
+        out[i] = [r[table.quantity] for r in res.records]
+    return out
