@@ -41,7 +41,8 @@ def test_derivative(order):
     psi = np.linspace(0, 2 * np.pi, 17)
     # analytic K-th derivative of cos(n psi), sin(n psi)
     a, b = c[: N + 1], c[N + 1 :]
-    exact = sum(n[k] ** order * (a[k] * np.cos(n[k] * psi + order * np.pi / 2) + b[k] * np.sin(n[k] * psi + order * np.pi / 2))
+    shift = order * np.pi / 2
+    exact = sum(n[k] ** order * (a[k] * np.cos(n[k] * psi + shift) + b[k] * np.sin(n[k] * psi + shift))
                 for k in range(N + 1))
     assert np.allclose(fourier.evaluate(fourier.derivative(N, order) @ c, psi), exact, atol=1e-12)
 

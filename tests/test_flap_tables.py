@@ -30,9 +30,10 @@ KNOWN_GAPS = {
 
 
 NO_FLAPPING_GAPS = {(2, 1.0), (3, 0.6)}
-"""P = inf cells off by more than 0.0001 (2 of 128 readable). The report truncates its last digit (h9
-lies 0 ... 0.0001 beyond the printed value in the others): Table 2, mu = 1.0, printed 0.3235, h9 0.32388 (likely an OCR 8 -> 5; converged in azimuth
-points and exact in r); Table 3, mu = 0.6, printed -0.0930, h9 -0.093101 (1.0e-6 beyond the truncation)."""
+"""P = inf cells off by more than 0.0001 (2 of 128 readable). The report truncates its last digit
+(h9 lies 0 ... 0.0001 beyond the printed value in the others). Table 2, mu = 1.0: printed 0.3235,
+h9 0.32388 (likely an OCR 8 -> 5; h9 is converged in azimuth points and exact in r). Table 3,
+mu = 0.6: printed -0.0930, h9 -0.093101 (1.0e-6 beyond the truncation)."""
 
 
 @cache
