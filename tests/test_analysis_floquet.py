@@ -134,3 +134,24 @@ def test_floquet_refuses_what_it_cannot_do() -> None:
         analyse(replace(sys, at_azimuth=None), "floquet")
     with pytest.raises(ValueError, match="speed > 0"):
         analyse(rotor([BLADE] * 5, ANISOTROPIC, 0.0), "floquet")
+
+
+def test_elastic_fem_blades_on_a_fixed_hub_reduced() -> None:
+    """Three elastic FEM blades on a fixed hub (time-invariant in the rotating frame, frozen exact):
+    the blade-mode reduction keeps the lowest complex modes exactly, and on the reduced system MBC
+    shifted into the rotating frame and Floquet in the rotating frame both give the frozen eigenvalues."""
+    from pathlib import Path
+
+    from h9 import config
+    from h9.analysis.reduction import reduce
+    from h9.build import linear_system
+
+    base = config.load(Path(__file__).resolve().parents[1] / "models" / "blade_articulated.toml")
+    sys = linear_system(base.replace(**{"rotor.n_blades": 3}), 6.0)
+    red = reduce(sys, 8)
+    assert red.n_dof < 3 * 16 and red.at_azimuth is not None
+    frozen = analyse(red, "frozen").eigenvalues
+    np.testing.assert_allclose(frozen[:24], analyse(sys, "frozen", 24).eigenvalues, rtol=1e-8)
+    for analysis in ("mbc", "floquet"):
+        got = analyse(red, analysis, frame="rotating").eigenvalues
+        np.testing.assert_allclose(np.sort(got.imag), np.sort(frozen.imag), rtol=1e-7)

@@ -115,3 +115,4 @@ def test_model_file_dispatch() -> None:
     assert sys.n_blades == 5 and sys.dof_labels[:2] == ("hub.x", "hub.y")
     assert np.allclose(sys.M, sys.M.T)
     assert len(analyse(sys, "mbc")) == sys.n_dof
+

@@ -129,7 +129,7 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
     lam = np.log(mu.astype(complex)) / T
     n_s = mono.samples.shape[0]
     t = T * np.arange(n_s) / n_s
-    harm = np.fft.fftfreq(n_s, d=1.0 / n_s)
+    harm = np.fft.fftfreq(n_s, d=1.0 / n_s)  # only to separate clusters
     Tinv = _coordinates(system, frame, w * t)
     M = np.asarray(mbc.mbc_system(system, check=False).M) if Tinv is not None else system.M
     for idx in _clusters(mu):
@@ -146,7 +146,17 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
         P[:, :, idx] = Pc @ C
         V[:, idx] = V[:, idx] @ C
     energy = np.real(np.einsum("hik,ij,hjk->hk", P.conj(), M, P))
-    resolved = lam + 1j * w * harm[np.argmax(energy, axis=0)]
+    # the samples fix the dominant harmonic only modulo n_s; the eigenvector's own velocity/displacement
+    # ratio at t = 0 (exact for a time-invariant system) picks the alias nearest to it
+    q0, qd0 = V[: system.n_dof], V[system.n_dof :]
+    if Tinv is not None:  # z = T^-1 q, z' = T^-1 (q' - Omega T' z)
+        q0 = Tinv[0] @ q0
+        qd0 = Tinv[0] @ (qd0 - w * (mbc.transform(system, 1) @ q0))
+    ratio = np.einsum("ik,ij,jk->k", q0.conj(), M, qd0) / np.einsum("ik,ij,jk->k", q0.conj(), M, q0)
+    k_est = (ratio.imag - lam.imag) / w
+    cls = np.argmax(energy, axis=0)
+    harmonic = cls + n_s * np.round((k_est - cls) / n_s)
+    resolved = lam + 1j * w * harmonic
     real_mu = np.abs(mu.imag) <= 1e-12 * np.abs(mu)
     resolved[real_mu] = resolved[real_mu].real + 1j * np.abs(resolved[real_mu].imag)
     return resolved, V[: system.n_dof]

@@ -1,8 +1,8 @@
 """Modal reduction of a rotor LinearSystem for Floquet: fixed-frame DOFs kept, blades on their own modes.
 
-Each blade's coordinates (relative to the rotating hub) are replaced by the lowest undamped modes of
-that blade with the fixed-frame DOFs held: the blade's diagonal block (M_bb, symmetric part of K_bb)
-at the system's instant, the rotating blade on a fixed hub. The same basis serves every blade and
+Each blade's coordinates (relative to the rotating hub) are replaced by the lowest complex modes of
+that blade with the fixed-frame DOFs held: the blade's diagonal blocks (M_bb, D_bb, K_bb) at the
+system's instant, the rotating blade on a fixed hub (see :func:`blade_modes`). The same basis serves every blade and
 every azimuth (blade blocks of identical blades do not depend on the azimuth in mixed coordinates),
 so the reduced system is again a periodic rotor system with ``at_azimuth``, and MBC and Floquet both
 apply to it. Fixed-interface modes only (no static correction), so converge it in the mode count.
@@ -14,27 +14,38 @@ import numpy as np
 import scipy.linalg as sla
 
 from h9.linear import FAMILIES, LinearSystem
+from h9.modes import solve
 
 
 def blade_modes(system: LinearSystem, n_modes: int) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-    """Lowest ``n_modes`` hub-fixed modes of blade 1: DOF positions (in blade 1), shapes, families."""
+    """Basis of blade 1's lowest ``n_modes`` hub-fixed complex modes: DOF positions, columns, families.
+
+    The columns span the real and imaginary displacement parts of the modes of (M_bb, D_bb, K_bb),
+    M-orthonormalised, so gyroscopic (Coriolis) coupling inside the blade is represented exactly.
+    """
     bi = np.asarray(system.blade_index)
     idx = np.flatnonzero(bi == 0)
     idx = idx[np.argsort(np.asarray(system.blade_dof)[idx])]
-    M = system.M[np.ix_(idx, idx)]
-    K = system.K[np.ix_(idx, idx)]
-    n_modes = min(n_modes, len(idx))
-    _, phi = sla.eigh(0.5 * (K + K.T), 0.5 * (M + M.T), subset_by_index=[0, n_modes - 1])
-    fam = np.asarray(system.dof_family)[idx]
+    M, D, K = (a[np.ix_(idx, idx)] for a in (system.M, system.D, system.K))
+    blade = LinearSystem(M=M, D=D, K=K, dof_labels=tuple(str(i) for i in idx),
+                         dof_family=tuple(np.asarray(system.dof_family)[idx]), blade_index=np.zeros(len(idx)),
+                         blade_dof=np.arange(len(idx)), dof_position_m=np.full(len(idx), np.nan))
+    shapes = solve(blade, min(n_modes, len(idx)), method="dense").shapes
+    raw = np.hstack([shapes.real, shapes.imag])
+    L = np.linalg.cholesky(0.5 * (M + M.T))
+    u, sv, _ = np.linalg.svd(L.T @ raw, full_matrices=False)
+    phi = sla.solve_triangular(L.T, u[:, sv > 1e-8 * sv[0]], lower=False)
+    fam = np.asarray(blade.dof_family)
     families = []
-    for j in range(n_modes):
+    for j in range(phi.shape[1]):
         energy = [float(phi[fam == f, j] @ M[np.ix_(fam == f, fam == f)] @ phi[fam == f, j]) for f in FAMILIES]
         families.append(FAMILIES[int(np.argmax(energy))])
     return idx, phi, tuple(families)
 
 
 def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
-    """The system on its fixed-frame DOFs plus ``n_blade_modes`` modes per blade (labels ``b{k}.m{j}``)."""
+    """The system on its fixed-frame DOFs plus the basis of ``n_blade_modes`` complex modes per blade
+    (up to twice as many real coordinates, labels ``b{k}.m{j}``)."""
     bi = np.asarray(system.blade_index)
     bd = np.asarray(system.blade_dof)
     ref, phi, fam = blade_modes(system, n_blade_modes)
