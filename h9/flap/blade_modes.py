@@ -76,13 +76,16 @@ def _cantilever_matrices(n_elements: int, hinged: bool) -> tuple[LinearSystem, n
     return spinning, spinning.M[block], k_elastic, k_centrifugal
 
 
+def _lowest(m: np.ndarray, k: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest ``n`` eigenpairs of k x = lambda m x, solved with the DOFs scaled to unit mass diagonal."""
+    d = 1.0 / np.sqrt(np.diag(m))
+    lam, vec = sla.eigh(k * np.outer(d, d), m * np.outer(d, d), subset_by_index=[0, n - 1])
+    return lam, vec * d[:, None]
+
+
 def _flap_dofs(system: LinearSystem) -> np.ndarray:
     """Mask of the out-of-plane DOFs w, ry and the flap hinge (decoupled from the rest at pitch 0, delta3 0)."""
     return np.array([lab.endswith((".w", ".ry", ".flap_hinge")) for lab in system.dof_labels])
-
-
-def _lowest(m: np.ndarray, k: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    return sla.eigh(k, m, subset_by_index=[0, n - 1])
 
 
 @lru_cache(maxsize=256)

@@ -1,0 +1,112 @@
+"""Blade modes from h9's FE beam for the flap module, and the convergence trends of the report."""
+
+import numpy as np
+import pytest
+
+from h9 import config
+from h9.flap import Aerodynamics, solve
+from h9.flap.blade import rigid_blade
+from h9.flap.blade_modes import configured_blade, uniform_cantilever
+from h9.modes import solve as solve_modes
+from h9.structure.assembly import linear_system
+
+
+@pytest.mark.parametrize("P", [1.02, 1.15, 2.0, 5.0])
+def test_uniform_cantilever_has_the_asked_flap_frequency(P):
+    modes = uniform_cantilever(P, 3)
+    assert modes.frequencies[0] == pytest.approx(P, rel=1e-7)  # Rayleigh-quotient precision of the stiff FE matrices
+    assert np.all(np.diff(modes.frequencies) > 0)
+    # report normalisation: int phi^2 dr = 1, so with the uniform mass (m R^3 / I_b = 3) mass = 3 I
+    assert np.allclose(modes.mass, 3 * np.eye(3), atol=2e-3)
+    assert np.allclose(modes.stiffness, np.diag(np.diag(modes.stiffness)), atol=1e-8 * modes.stiffness.max())
+    r = np.linspace(0.0, 0.05, 6)[1:]
+    assert np.all(modes.shapes(r)[0] > 0)  # positive next to the root
+
+
+def test_string_limit_is_legendre():
+    """P = 1: no bending stiffness; phi_1 = sqrt(3) r, nu_2^2 = 6 (the rotating string, P_3)."""
+    modes = uniform_cantilever(1.0)
+    assert modes.frequencies[0] == pytest.approx(1.0, abs=1e-4)
+    assert modes.frequencies[1] == pytest.approx(np.sqrt(6.0), rel=1e-3)
+    r = np.linspace(0, 1, 9)
+    assert np.allclose(modes.shapes(r)[0][0], np.sqrt(3) * r, atol=2e-4)
+    with pytest.raises(ValueError, match="string limit"):
+        uniform_cantilever(1.001)
+
+
+def test_stiff_hinged_fe_blade_is_the_rigid_blade():
+    """An FE blade on a flap hinge at e, 1000x stiffer: mode 1 is the rigid flap; loads match rigid_blade."""
+    cfg = config.load("blade_clamped")
+    e = 0.0625
+    stiff = cfg.replace(**{"blade.flap_hinge_m": e * cfg.blade.length_m,
+                           "blade.youngs_modulus_pa": 1000 * cfg.blade.youngs_modulus_pa})
+    fe = configured_blade(stiff, 6.0, 1)
+    nu = np.sqrt(1 + 1.5 * e / (1 - e))
+    assert fe.frequencies[0] == pytest.approx(nu, rel=2e-4)
+    rigid = rigid_blade(fe.frequencies[0], hinge_offset=e)
+    for mu in (0.0, 0.4):
+        a, b = solve(fe, 5.0, mu).derivatives(), solve(rigid, 5.0, mu).derivatives()
+        for key in ("CT_theta0", "CL_theta_s", "CM_theta_c", "CM_theta0", "CL_alpha_c"):
+            assert a[key] == pytest.approx(b[key], rel=2e-3, abs=1e-6), (mu, key)
+
+
+def test_configured_blade_frequencies_and_delta3_coupling():
+    cfg = config.load("blade_articulated").replace(**{"rotor.pitch_deg": 0.0})
+    speed = 6.0
+    coupling = {}
+    for d3 in (-30.0, 30.0):
+        c = cfg.replace(**{"rotor.delta3_deg": d3})
+        modes = configured_blade(c, speed, 2)
+        coupling[d3] = modes.pitch_coupling[0] / modes.hermite[0, -1, 3]  # pitch per unit tip slope
+    fe = solve_modes(linear_system(c, speed), n_modes=10)
+    flap_hz = [f for f, lab in zip(fe.frequency_hz, fe.labels) if lab.endswith(".F")][:2]
+    assert modes.frequencies * speed == pytest.approx(flap_hz, rel=1e-4)
+    assert coupling[-30.0] == pytest.approx(-coupling[30.0])
+    assert coupling[-30.0] == pytest.approx(np.tan(np.radians(30.0)), rel=0.05)  # positive theta_q = negative delta3
+
+
+def _loads(modes, gamma, mu, n_harmonics=3):  # noqa: ANN001, ANN202
+    r = solve(modes, gamma, mu, n_harmonics=n_harmonics)
+    return np.array([r.CS[0, 0], r.CM[0, 0], r.CL[0, 0]])
+
+
+def test_harmonic_convergence_trends_of_fig_10():
+    """Rigid hinged blade, P = 1.15, gamma = 4, B = 0.97: one harmonic suffices for the steady root moment
+    up to mu = 1.0 and for the hub moments up to 0.4; two for the hub moments up to 1.0; beyond, three.
+    'Suffices': within 2.5 % of the derivative's range of the N = 8 result."""
+    blade = rigid_blade(1.15)
+    mus = np.arange(0.0, 1.61, 0.2)
+    ref = np.array([_loads(blade, 4.0, m, 8) for m in mus])
+    err = {n: np.abs(np.array([_loads(blade, 4.0, m, n) for m in mus]) - ref) / np.abs(ref).max(axis=0)
+           for n in (1, 2, 3)}
+    ok = 0.025
+    assert np.all(err[1][mus <= 1.0 + 1e-9, 0] < ok)
+    assert np.all(err[1][mus <= 0.4 + 1e-9, 1:] < ok) and np.all(err[1][mus >= 0.6 - 1e-9, 1:].max(axis=1) > ok)
+    assert np.all(err[2][mus <= 1.0 + 1e-9, 1:] < ok) and err[2][mus > 1.0, 1:].max() > ok
+    assert np.all(err[3] < 2 * ok) and err[3].max() < err[2].max()
+
+
+def test_mode_convergence_trends_of_fig_20():
+    """Uniform blade, rotating modes, P = 1.15, gamma = 4: higher modes do not matter below mu = 0.6, two modes
+    are good to mu = 1.2 (within 2.5 % of the range of the five-mode result), and a third mode more than halves
+    the worst error above 1.2 (the report: "the solution converges as the number of modes becomes large")."""
+    mus = np.arange(0.0, 1.61, 0.2)
+    ref = np.array([_loads(uniform_cantilever(1.15, 5), 4.0, m) for m in mus])
+    err = {j: np.abs(np.array([_loads(uniform_cantilever(1.15, j), 4.0, m) for m in mus]) - ref)
+           / np.abs(ref).max(axis=0) for j in (1, 2, 3)}
+    ok = 0.025
+    assert np.all(err[1][mus < 0.6 - 1e-9] < ok) and err[1][mus >= 0.8 - 1e-9].min(axis=1).max() > ok
+    assert np.all(err[2][mus <= 1.2 + 1e-9] < ok) and err[2][-1].max() > ok
+    assert err[3][mus > 1.2].max() < 0.5 * err[2][mus > 1.2].max()
+
+
+@pytest.mark.parametrize("form", ["report", "uniform"])
+def test_alpha_c_readings(form):
+    """No flapping, no reversed flow, B = 1: the report's alpha_c forcing mu sin(psi) U_T / 2 gives
+    CT_alpha_c = mu^2 / 4, the uniform inflow -mu alpha_c gives mu / 4 (Table 1)."""
+    aero = Aerodynamics(tip_loss=1.0, reversed_flow="neglected", alpha_c=form)
+    for mu in (0.1, 0.3):
+        d = solve(None, 5.0, mu, aero=aero).derivatives()
+        assert d["CT_alpha_c"] == pytest.approx(mu**2 / 4 if form == "report" else mu / 4, rel=1e-12)
+        # roll: CS = int F r dr has b1 = mu/6 (report) or mu^2/4 (uniform); CL = -b1/2
+        assert d["CL_alpha_c"] == pytest.approx(-mu / 12 if form == "report" else -(mu**2) / 8, rel=1e-12)
