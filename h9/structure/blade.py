@@ -19,7 +19,7 @@ import numpy as np
 
 from h9.config import BladeConfig
 from h9.structure.beam import NODE_DOFS, element_matrices
-from h9.structure.sections import breakpoints, centrifugal_tension, section_at
+from h9.structure.sections import breakpoints, centrifugal_tension, section_at, translational_only
 
 FAMILY_OF = {"u": "S", "v": "L", "w": "F", "rx": "T", "ry": "F", "rz": "L"}
 
@@ -44,20 +44,34 @@ def mesh(blade: BladeConfig, n_elements: int | None = None) -> np.ndarray:
 
 @dataclass(frozen=True)
 class BladeMatrices:
-    """Reduced blade matrices (clamp and hinges applied) and DOF tables, Omega-independent parts."""
+    """Blade matrices for unit Omega (Omega-independent parts) and DOF tables.
+
+    Reduced matrices (clamp and hinges applied, DOFs relative to the hub frame): M, G (Coriolis),
+    K0 (elastic), Kw (spin softening and propeller moment, from the kinetic energy), KN (centrifugal
+    tension: geometric and trapeze stiffness, from the strain energy). ``T`` maps reduced DOFs to the
+    "full" DOFs (6 per node copy, root node included), where ``full_M``, ``full_Mt`` (translational
+    mass only), ``full_G`` and ``full_Kw`` live and ``copy_x`` gives the radius of every node copy.
+    """
 
     M: np.ndarray
     G: np.ndarray
     K0: np.ndarray
-    K2: np.ndarray
+    Kw: np.ndarray
+    KN: np.ndarray
     dof_names: tuple[str, ...]
     dof_family: tuple[str, ...]
     dof_position_m: np.ndarray
     node_x: np.ndarray
+    T: np.ndarray
+    full_M: np.ndarray
+    full_Mt: np.ndarray
+    full_G: np.ndarray
+    full_Kw: np.ndarray
+    copy_x: np.ndarray
 
     def at(self, omega: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """M, D, K (SI) at rotor speed ``omega`` (rad/s)."""
-        return self.M, omega * self.G, self.K0 + omega**2 * self.K2
+        """M, D, K (SI) at rotor speed ``omega`` (rad/s) on a hub turning about a fixed axis."""
+        return self.M, omega * self.G, self.K0 + omega**2 * (self.Kw + self.KN)
 
 
 def blade_matrices(
@@ -112,7 +126,7 @@ def blade_matrices(
 
     # Element assembly: element e joins node e (outboard copy if split) and node e + 1 (inboard copy).
     M = np.zeros((n_full, n_full))
-    G, K0, K2 = np.zeros_like(M), np.zeros_like(M), np.zeros_like(M)
+    Mt, G, K0, Kw, KN = (np.zeros_like(M) for _ in range(5))
     for e in range(len(x) - 1):
         a, b = x[e], x[e + 1]
         L = b - a
@@ -128,14 +142,17 @@ def blade_matrices(
                 return centrifugal_tension(blade, 1.0, a + s)
 
         em = element_matrices(L, sec, tension)
+        em_t = element_matrices(L, translational_only(sec), tension)
         left = copy_index[(e, "out")] if (e, "out") in copy_index else copy_index[(e, "in")]
         right = copy_index[(e + 1, "in")]
         idx = np.r_[6 * left : 6 * left + 6, 6 * right : 6 * right + 6]
         ix = np.ix_(idx, idx)
         M[ix] += em.M
+        Mt[ix] += em_t.M
         G[ix] += em.G
         K0[ix] += em.K0
-        K2[ix] += em.K_omega2 + em.K_N
+        Kw[ix] += em.K_omega2
+        KN[ix] += em.K_N
 
     def reduce(A: np.ndarray) -> np.ndarray:
         return T.T @ A @ T
@@ -144,9 +161,16 @@ def blade_matrices(
         M=reduce(M),
         G=reduce(G),
         K0=reduce(K0),
-        K2=reduce(K2),
+        Kw=reduce(Kw),
+        KN=reduce(KN),
         dof_names=tuple(names),
         dof_family=tuple(families),
         dof_position_m=np.array(positions),
         node_x=x,
+        T=T,
+        full_M=M,
+        full_Mt=Mt,
+        full_G=G,
+        full_Kw=Kw,
+        copy_x=np.array([x[i] for i, _ in copies]),
     )

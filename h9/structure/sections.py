@@ -15,7 +15,7 @@ is not). Pitch applies outboard of the pitch bearing (everywhere when there is n
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from h9.config import BladeConfig
 
@@ -49,6 +49,11 @@ class Section:
     def propeller_inertia_kg_m(self) -> float:
         """rho (Izz - Iyy) = rho (I_lag - I_flap) cos 2 alpha: Omega^2 times it is the propeller stiffness."""
         return self.rhoIzz - self.rhoIyy
+
+
+def translational_only(sec: Section) -> Section:
+    """The same section without rotary and polar inertia (mass of the beam axis only)."""
+    return replace(sec, rhoIyy=0.0, rhoIzz=0.0, rhoIyz=0.0)
 
 
 def pitch_at(blade: BladeConfig, pitch_deg: float, x: float) -> float:
