@@ -114,8 +114,9 @@ def _cmd_flap(args: argparse.Namespace) -> int:
         lists = {k: parse_list(getattr(args, k), f"--{k.replace('_', '-')}") for k in ("P", "gamma", "mu", "theta_q")}
         res = derivatives(**lists, n_modes=args.modes, n_harmonics=args.harmonics,
                           aero=Aerodynamics(alpha_c=args.alpha_c))
-    except ValueError as err:
-        raise UsageError(f"--{err}" if not str(err).startswith("--") else str(err)) from None
+    except ValueError as err:  # messages start with the argument's name (API spelling: theta_q)
+        msg = str(err)
+        raise UsageError(msg if msg.startswith("--") else "--" + msg.replace("theta_q", "theta-q", 1)) from None
     print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
     return 0
 
