@@ -1,0 +1,151 @@
+"""Campbell and stability fans, and mode-shape pictures and animations (matplotlib).
+
+Fan functions take plain arrays: ``speeds_hz`` (n_points), ``values`` (n_tracks x n_points, NaN where
+a track is absent) and track ``names`` such as ``"5.F"``; the colour follows the family letter. Several
+curve sets can be drawn on one axis (line styles or markers tell them apart), as the paper overlays
+pitch cases (Fig. 7) or FEM and MBS (Figs. 8, 18).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+FAMILY_COLOURS = {"F": "tab:blue", "L": "tab:red", "T": "tab:green", "S": "tab:purple", "R": "0.35",
+                  "U": "tab:orange"}
+FAMILY_NAMES = {"F": "flap", "L": "lag", "T": "torsion", "S": "axial", "R": "rigid body", "U": "suspension"}
+
+
+def family(name: str) -> str:
+    """Family letter of a track name (``"5.F"``, ``"2.L cyclic"``, ``"3.F#2"`` -> F, L, F)."""
+    head = name.split()[0].split("#")[0]
+    return head.split(".")[-1] if "." in head else "R"
+
+
+def draw_fan(ax: plt.Axes, speeds_hz: np.ndarray, values: np.ndarray, names: Sequence[str],
+             style: str = "-", marker: str | None = None, lw: float = 1.2,
+             families: np.ndarray | None = None) -> None:
+    """One set of tracks: lines (``style``) or markers only (``style=""``), coloured by family.
+
+    ``families`` (n_tracks x n_points of family letters) colours every stretch of a track by the
+    family of its modes there, so a character change along a track shows; otherwise the name decides.
+    """
+    for r, (row, name) in enumerate(zip(values, names)):
+        fam = families[r] if families is not None else np.full(len(row), family(name))
+        start = 0
+        for p in range(1, len(row) + 1):
+            if p == len(row) or fam[p] != fam[start]:
+                stop = min(p + 1, len(row)) if style else p
+                ax.plot(speeds_hz[start:stop], row[start:stop], linestyle=style or "none", marker=marker,
+                        ms=3.5, mew=0.8, lw=lw, color=FAMILY_COLOURS.get(str(fam[start]), "k"),
+                        fillstyle="none")
+                start = p
+
+
+def per_rev_lines(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: int = 1) -> None:
+    """k/rev lines (k = 1 .. up to fmax), every ``n_blades``-th one darker."""
+    top = float(np.max(speeds_hz))
+    if top <= 0:
+        return
+    for k in range(1, int(fmax / top) + 2):
+        strong = n_blades > 1 and k % n_blades == 0
+        ax.plot([0, top], [0, k * top], color="0.45" if strong else "0.75", lw=0.8 if strong else 0.6,
+                ls=":", zorder=0)
+        y = k * top
+        if y <= fmax:
+            ax.text(top, y, f" {k}/rev", fontsize=6, color="0.45", va="center", ha="left")
+        else:
+            ax.text(fmax / k, fmax, f"{k}/rev", fontsize=6, color="0.45", va="bottom", ha="center")
+
+
+def mark_operating(ax: plt.Axes, operating_hz: float | None) -> None:
+    if operating_hz is not None:
+        ax.axvline(operating_hz, color="k", lw=0.8, ls="--", zorder=0)
+        ax.text(operating_hz, ax.get_ylim()[1], " operating", fontsize=7, va="top", ha="left")
+
+
+def shade_unstable(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray, tol: float = 1e-6) -> None:
+    """Grey bands over the speed ranges where some track has damping ratio below ``-tol``."""
+    unstable = np.nanmin(np.where(np.isnan(damping), np.inf, damping), axis=0) < -tol
+    start = None
+    for i, u in enumerate(list(unstable) + [False]):
+        if u and start is None:
+            start = i
+        elif not u and start is not None:
+            lo = 0.5 * (speeds_hz[max(start - 1, 0)] + speeds_hz[start]) if start > 0 else speeds_hz[0]
+            hi = 0.5 * (speeds_hz[i - 1] + speeds_hz[i]) if i < len(speeds_hz) else speeds_hz[-1]
+            ax.axvspan(lo, hi, color="tab:red", alpha=0.12, lw=0, zorder=0)
+            start = None
+
+
+def family_legend(ax: plt.Axes, names: Sequence[str], extra: Sequence[tuple[str, dict]] = ()) -> None:
+    """Legend of the families present plus ``extra`` (label, Line2D kwargs) entries."""
+    fams = [f for f in FAMILY_COLOURS if any(family(n) == f for n in names)]
+    handles = [plt.Line2D([], [], color=FAMILY_COLOURS[f], lw=2) for f in fams]
+    labels = [FAMILY_NAMES[f] for f in fams]
+    for label, kw in extra:
+        handles.append(plt.Line2D([], [], color="k", **kw))
+        labels.append(label)
+    ax.legend(handles, labels, fontsize=7, loc="upper left", framealpha=0.9)
+
+
+def frequency_axes(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: int = 1,
+                   operating_hz: float | None = None, title: str = "") -> None:
+    """Limits, labels, k/rev lines and the operating speed of a frequency fan."""
+    ax.set_xlim(float(np.min(speeds_hz)), float(np.max(speeds_hz)))
+    ax.set_ylim(0, fmax)
+    per_rev_lines(ax, speeds_hz, fmax, n_blades)
+    mark_operating(ax, operating_hz)
+    ax.set_xlabel("rotor speed n [Hz]")
+    ax.set_ylabel("frequency [Hz]")
+    ax.grid(alpha=0.25, lw=0.5)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def damping_axes(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray,
+                 operating_hz: float | None = None, title: str = "") -> None:
+    """Zero line, unstable shading, labels and the operating speed of a damping fan."""
+    ax.set_xlim(float(np.min(speeds_hz)), float(np.max(speeds_hz)))
+    ax.axhline(0.0, color="k", lw=0.6)
+    shade_unstable(ax, speeds_hz, damping)
+    mark_operating(ax, operating_hz)
+    ax.set_xlabel("rotor speed n [Hz]")
+    ax.set_ylabel("damping ratio  -Re(λ)/|λ|  [-]")
+    ax.grid(alpha=0.25, lw=0.5)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def save(fig: plt.Figure, path: str | Path) -> Path:
+    """Write ``fig`` (PNG, 150 dpi) and close it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarray, names: Sequence[str],
+             out_dir: str | Path, title: str = "", n_blades: int = 1, operating_hz: float | None = None,
+             fmax: float | None = None, stem: str = "fan", families: np.ndarray | None = None) -> list[Path]:
+    """``{stem}_frequency.png`` and ``{stem}_damping.png`` of one case."""
+    fmax = fmax or float(np.nanmax(frequency_hz)) * 1.02
+    fig, ax = plt.subplots(figsize=(7, 5))
+    draw_fan(ax, speeds_hz, frequency_hz, names, families=families)
+    frequency_axes(ax, speeds_hz, fmax, n_blades, operating_hz, title)
+    family_legend(ax, names)
+    paths = [save(fig, Path(out_dir) / f"{stem}_frequency.png")]
+    fig, ax = plt.subplots(figsize=(7, 4))
+    visible = np.where(frequency_hz <= fmax, damping, np.nan)
+    draw_fan(ax, speeds_hz, visible, names, families=families)
+    damping_axes(ax, speeds_hz, visible, operating_hz, title)
+    family_legend(ax, names)
+    paths.append(save(fig, Path(out_dir) / f"{stem}_damping.png"))
+    return paths

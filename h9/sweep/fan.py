@@ -1,0 +1,225 @@
+"""Campbell (fan) sweeps: cases x rotor speeds -> points -> tracks, with automatic step refinement.
+
+:func:`campbell` runs every case at every requested speed, tracks the modes
+(:mod:`h9.sweep.tracking`), inserts mid-points where a step was ambiguous (up to ``refine`` halvings)
+and returns a :class:`Fan`. :func:`write` stores ``campbell.csv`` (GUIDE.md section 2: one row per
+requested speed and tracked mode) and ``campbell.json`` (configuration, versions, analysis, run stats).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import platform
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+import h9
+from h9 import config
+from h9.config import ModelConfig
+from h9.sweep.cache import Cache
+from h9.sweep.cases import Case
+from h9.sweep.executors import RunStats, run_tasks
+from h9.sweep.points import Builder, PointResult, PointTask, builder_name, code_fingerprint, default_builder
+from h9.sweep.tracking import Tracks, track
+
+BLADE_FAMILIES = ("F", "L", "T", "S")
+
+
+@dataclass
+class CaseFan:
+    """The tracked modes of one case over all computed speeds (requested ones and refinements)."""
+
+    case: Case
+    cfg: ModelConfig
+    points: list[PointResult]
+    requested: np.ndarray
+    """bool per point: a requested speed (False: inserted by refinement)"""
+    tracks: Tracks
+    n_modes: int
+
+    @property
+    def speeds_hz(self) -> np.ndarray:
+        return self.tracks.speeds_hz
+
+    def shown(self) -> np.ndarray:
+        """Tracks that are among the lowest ``n_modes`` modes at some speed."""
+        return np.flatnonzero(((self.tracks.index >= 0) & (self.tracks.index < self.n_modes)).any(axis=1))
+
+    def values(self, what: str) -> np.ndarray:
+        """``frequency_hz`` or ``damping_ratio`` per shown track and point (NaN where absent)."""
+        out = np.full((len(self.shown()), len(self.points)), np.nan)
+        for r, t in enumerate(self.shown()):
+            for p, j in enumerate(self.tracks.index[t]):
+                if j >= 0:
+                    out[r, p] = getattr(self.points[p].modes, what)[j]
+        return out
+
+    def families(self) -> np.ndarray:
+        """Family letter of the single-point label per shown track and point ("" where absent)."""
+        out = np.full((len(self.shown()), len(self.points)), "", dtype=object)
+        for r, t in enumerate(self.shown()):
+            for p, j in enumerate(self.tracks.index[t]):
+                if j >= 0:
+                    out[r, p] = self.points[p].modes.labels[j].split(".")[-1]
+        return out
+
+    def names(self) -> list[str]:
+        return [self.tracks.names[t] for t in self.shown()]
+
+    def flagged(self) -> list[tuple[str, float]]:
+        """(track, speed) of every step that stayed ambiguous."""
+        return [(self.tracks.names[t], float(self.speeds_hz[p]))
+                for t in self.shown() for p in np.flatnonzero(self.tracks.ambiguous[t])]
+
+    def rows(self) -> list[dict[str, Any]]:
+        """campbell.csv rows at the requested speeds."""
+        out = []
+        for p in np.flatnonzero(self.requested):
+            pt = self.points[p]
+            for t in self.shown():
+                j = self.tracks.index[t, p]
+                if j < 0:
+                    continue
+                out.append({
+                    "speed_hz": pt.speed_hz, "track": self.tracks.names[t], "label": pt.modes.labels[j],
+                    "frequency_hz": float(pt.modes.frequency_hz[j]),
+                    "damping_ratio": float(pt.modes.damping_ratio[j]), "case": self.case.name,
+                    "rotor_class": pt.rotor_class[j], "mac": float(self.tracks.mac[t, p]),
+                    "flag": "ambiguous" if self.tracks.ambiguous[t, p] else "",
+                })
+        return out
+
+
+@dataclass
+class Fan:
+    """A whole sweep: one :class:`CaseFan` per case, and how it was run."""
+
+    cases: list[CaseFan]
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+def guard_modes(n_modes: int) -> int:
+    """Extra modes computed above the ``n_modes`` shown, so tracks at the top can be followed."""
+    return max(4, n_modes // 5)
+
+
+def _tracks(points: list[PointResult], n_modes: int, follow: str) -> Tracks:
+    with threadpool_limits(1, user_api="blas"):
+        return _track_points(points, n_modes, follow)
+
+
+def _track_points(points: list[PointResult], n_modes: int, follow: str) -> Tracks:
+    names = []
+    for pt in points:
+        names.append(tuple(
+            f"{lab} {cls}" if cls and lab.split(".")[-1] in BLADE_FAMILIES else lab
+            for lab, cls in zip(pt.modes.labels, pt.rotor_class)))
+    return track([pt.modes.eigenvalues for pt in points], [pt.modes.shapes for pt in points], names,
+                 np.array([pt.speed_hz for pt in points]), n_modes, follow)
+
+
+def campbell(
+    cfg: ModelConfig,
+    speeds_hz: Sequence[float],
+    cases: Sequence[Case] = (Case("base"),),
+    method: str = "fem",
+    analysis: str = "frozen",
+    n_modes: int = 30,
+    jobs: int = 1,
+    scheduler: str | object | None = None,
+    cache_dir: str | Path | None = None,
+    refine: int = 3,
+    follow: str = "shape",
+    shortcut: bool = True,
+    progress: bool = True,
+    builder: Builder | None = None,
+) -> Fan:
+    """Sweep ``cases`` of ``cfg`` over ``speeds_hz`` (Hz) and track the lowest ``n_modes`` modes.
+
+    ``builder`` replaces the model side chosen by ``method`` (any picklable (cfg, speed_hz) ->
+    LinearSystem). ``refine`` halvings of the step are tried where tracking is ambiguous. ``follow``
+    chooses what a track is (:func:`h9.sweep.tracking.track`): one label, or one continuous branch.
+    """
+    t0 = time.perf_counter()
+    builder = builder or default_builder(method)
+    requested = np.unique(np.round(np.asarray(speeds_hz, float), 12))
+    if len(requested) == 0:
+        raise ValueError("no speeds to sweep")
+    min_step = (np.min(np.diff(requested)) if len(requested) > 1 else 1.0) / 2**refine
+    cache = Cache(cache_dir) if cache_dir is not None else None
+    fingerprint = code_fingerprint()
+    cfgs = [cfg.replace(**case.overrides) if case.overrides else cfg for case in cases]
+    stats = RunStats()
+
+    def task(c: ModelConfig, s: float) -> PointTask:
+        return PointTask(c, float(s), builder, analysis, n_modes + guard_modes(n_modes),
+                         float(requested[-1]), shortcut, fingerprint)
+
+    points: list[dict[float, PointResult]] = [{} for _ in cases]
+    new = [list(requested) for _ in cases]
+    tracks: list[Tracks] = []
+    for _ in range(refine + 1):
+        jobs_list = [(k, s) for k in range(len(cases)) for s in new[k]]
+        results = run_tasks([task(cfgs[k], s) for k, s in jobs_list], jobs, scheduler, cache, progress, stats)
+        for (k, s), r in zip(jobs_list, results):
+            points[k][s] = r
+        tracks = [_tracks([points[k][s] for s in sorted(points[k])], n_modes, follow) for k in range(len(cases))]
+        new = [[0.5 * (a + b) for a, b in tr.ambiguous_intervals() if b - a > min_step * 1.5]
+               for tr in tracks]
+        if not any(new):
+            break
+    fans = []
+    for k, case in enumerate(cases):
+        pts = [points[k][s] for s in sorted(points[k])]
+        req = np.isin(np.array(sorted(points[k])), requested)
+        fans.append(CaseFan(case, cfgs[k], pts, req, tracks[k], n_modes))
+    meta = {
+        "model": cfg.name, "model_file": cfg.source, "method": method, "analysis": analysis,
+        "n_modes": n_modes, "builder": builder_name(builder), "speeds_hz": [float(s) for s in requested],
+        "cases": [{"name": c.name, "set": c.overrides} for c in cases],
+        "config": config.to_dict(cfg), "refine": refine, "follow": follow, "shortcut": shortcut,
+        "points": {"computed": stats.computed, "cached": stats.cached, "by_shortcut": stats.shortcut,
+                   "refinement": int(sum(len(p) for p in points) - len(requested) * len(cases))},
+        "flagged": {f.case.name: len(f.flagged()) for f in fans},
+        "seconds": time.perf_counter() - t0, "versions": versions(), "code": fingerprint,
+    }
+    return Fan(fans, meta)
+
+
+def versions() -> dict[str, str]:
+    """Versions of h9, Python and the numerical libraries."""
+    import importlib.metadata as md
+
+    out = {"h9": h9.__version__, "python": platform.python_version()}
+    for dist in ("numpy", "scipy", "exudyn"):
+        try:
+            out[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            out[dist] = "absent"
+    return out
+
+
+CSV_COLUMNS = ("speed_hz", "track", "label", "frequency_hz", "damping_ratio", "case", "rotor_class", "mac",
+               "flag")
+
+
+def write(fan: Fan, out_dir: str | Path) -> tuple[Path, Path]:
+    """Write ``campbell.csv`` and ``campbell.json`` into ``out_dir``; return their paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path, json_path = out / "campbell.csv", out / "campbell.json"
+    with csv_path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=CSV_COLUMNS)
+        w.writeheader()
+        for cf in fan.cases:
+            for row in cf.rows():
+                w.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
+    json_path.write_text(json.dumps(fan.meta, indent=2, default=str) + "\n")
+    return csv_path, json_path

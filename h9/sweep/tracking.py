@@ -1,0 +1,215 @@
+"""Mode tracking across rotor speeds: MAC with an optimal (Hungarian) assignment.
+
+Between two neighbouring speeds every track is matched to one mode of the next speed so that the sum
+of MAC values is largest (``scipy.optimize.linear_sum_assignment``). Modes with (numerically) equal
+eigenvalues, such as the reactionless modes of identical blades, span a subspace whose basis the
+eigen-solver picks at random: a track is compared with the whole subspace (the share of its shape
+inside it) and then continued with its own projection into it, so it keeps a smooth shape.
+
+A match is *confident* when its MAC is at least ``mac_min`` and beats every competing match by
+``margin``. Non-confident steps are reported (:meth:`Tracks.ambiguous_intervals`) so the sweep can
+refine the speed step there; whatever stays ambiguous is flagged on the track, never silently swapped.
+A match below ``mac_break`` ends the track and starts a new one (a mode left the computed window).
+
+Two ways to define a track (see :func:`track`): ``follow="shape"`` (default) follows the continuous
+eigenvalue branch by MAC; ``follow="label"`` keeps one single-point label per track and uses the MAC
+only to judge each step. The single-point labels are per-family ordinals of the dominant energy, so
+where a veering exchanges two modes' character (single blade, alpha0 = 30 deg: 2.L and 3.F near
+n = 2.25 Hz, MAC > 0.98 per 0.1 Hz step along the branches) a label track jumps between branches,
+and every higher label of both families shifts with it: label tracks are discontinuous there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from h9.modes import ZERO_RAD_S, mac
+
+MAC_MIN = 0.7
+MARGIN = 0.3
+MAC_BREAK = 0.3
+CLUSTER_RTOL = 1e-7
+"""Eigenvalues closer than this (relative) form a degenerate cluster."""
+
+
+@dataclass(frozen=True)
+class Tracks:
+    """Mode tracks over the speeds of one case (``index[t, p]``: mode of track t at point p, -1 absent)."""
+
+    speeds_hz: np.ndarray
+    names: tuple[str, ...]
+    index: np.ndarray
+    mac: np.ndarray
+    """MAC of the step that reached each point (1 at a track's first point, NaN where absent)"""
+    ambiguous: np.ndarray
+    """True where the step reaching that point was not confident (after refinement: a flag); also set
+    where a watched track ended or was born"""
+
+    def ambiguous_intervals(self) -> list[tuple[float, float]]:
+        """Speed intervals (Hz) whose step was ambiguous for some watched track."""
+        cols = np.flatnonzero(self.ambiguous.any(axis=0))
+        return [(float(self.speeds_hz[p - 1]), float(self.speeds_hz[p])) for p in cols if p > 0]
+
+
+def clusters(eigenvalues: np.ndarray, rtol: float = CLUSTER_RTOL) -> np.ndarray:
+    """Cluster id of every mode; modes with equal eigenvalues (to ``rtol``) share one."""
+    ids = np.arange(len(eigenvalues))
+    scale = np.maximum(np.abs(eigenvalues), ZERO_RAD_S)
+    for j in range(1, len(eigenvalues)):
+        for i in range(j):
+            if abs(eigenvalues[j] - eigenvalues[i]) <= rtol * max(scale[i], scale[j]):
+                ids[j] = ids[i]
+                break
+    return ids
+
+
+def _orth(a: np.ndarray) -> np.ndarray:
+    q, _ = np.linalg.qr(a)
+    return q
+
+
+def similarity(ref: np.ndarray, shapes: np.ndarray, cluster_id: np.ndarray) -> np.ndarray:
+    """MAC of every reference shape (columns of ``ref``) with every mode, subspace-wise in clusters.
+
+    Within a cluster all members get the share of the reference inside the cluster's subspace, plus
+    1e-9 x their own MAC to break ties reproducibly.
+    """
+    s = mac(ref, shapes)
+    norm = np.sum(np.abs(ref) ** 2, axis=0)
+    for c in np.unique(cluster_id):
+        members = np.flatnonzero(cluster_id == c)
+        if len(members) > 1:
+            q = _orth(shapes[:, members])
+            share = np.sum(np.abs(q.conj().T @ ref) ** 2, axis=0) / np.where(norm > 0, norm, 1.0)
+            s[:, members] = share[:, None] + 1e-9 * s[:, members]
+    return s
+
+
+@dataclass(frozen=True)
+class Step:
+    """The matches of one step: ``new_of[i]`` is the mode reached by reference i (-1: track ends)."""
+
+    new_of: np.ndarray
+    value: np.ndarray
+    confident: np.ndarray
+    ref_next: np.ndarray
+    """reference shapes for the next step, one per new mode (cluster members re-based)"""
+
+
+def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_old: np.ndarray,
+          n_watch: int, forced: np.ndarray | None = None, mac_min: float = MAC_MIN, margin: float = MARGIN,
+          mac_break: float = MAC_BREAK) -> Step:
+    """Assign reference shapes (previous speed) to the modes ``shapes`` of the next speed.
+
+    Without ``forced`` the assignment maximises the summed MAC (Hungarian) and a match below
+    ``mac_break`` ends its track; ``forced[i]`` (-1: none) imposes it instead (label following), and
+    the MAC only judges it. ``watch_old[i]`` says whether reference i is among the watched (lowest
+    ``n_watch``) modes; only watched matches, or matches reaching a watched mode, count as ambiguous.
+    """
+    cid = clusters(eigenvalues)
+    s = similarity(ref, shapes, cid)
+    if forced is None:
+        rows, cols = linear_sum_assignment(-s)
+        keep = s[rows, cols] >= mac_break
+    else:
+        rows = np.flatnonzero(forced >= 0)
+        cols = forced[rows]
+        keep = np.ones(len(rows), dtype=bool)
+    n_ref = ref.shape[1]
+    new_of = np.full(n_ref, -1)
+    value = np.zeros(n_ref)
+    confident = np.ones(n_ref, dtype=bool)
+    for i, j, kept in zip(rows, cols, keep):
+        others_row = s[i, cid != cid[j]]
+        others_col = np.delete(s[:, j], [k for k, jj in zip(rows, cols) if cid[jj] == cid[j]])
+        rival = max(others_row.max(initial=0.0), others_col.max(initial=0.0))
+        ok = s[i, j] >= mac_min and s[i, j] - rival >= margin
+        confident[i] = ok or not (watch_old[i] or j < n_watch)
+        value[i] = s[i, j]
+        if kept:
+            new_of[i] = j
+    for i in np.flatnonzero(watch_old):
+        if i not in rows:
+            confident[i] = False  # a watched mode has no counterpart
+    ref_next = shapes.copy()
+    for c in np.unique(cid):
+        members = np.flatnonzero(cid == c)
+        if len(members) < 2:
+            continue
+        q = _orth(shapes[:, members])
+        sources = [i for i in range(n_ref) if new_of[i] in members]
+        if sources:
+            proj = _orth(q @ (q.conj().T @ ref[:, sources]))
+            for k, i in enumerate(sources):
+                ref_next[:, new_of[i]] = proj[:, k]
+    return Step(new_of, value, confident, ref_next)
+
+
+FOLLOW = ("label", "shape")
+
+
+def track(eigenvalues: list[np.ndarray], shapes: list[np.ndarray], labels: list[tuple[str, ...]],
+          speeds_hz: np.ndarray, n_watch: int, follow: str = "shape", mac_min: float = MAC_MIN,
+          margin: float = MARGIN, mac_break: float = MAC_BREAK) -> Tracks:
+    """Follow the modes of consecutive points (sorted by speed); the ``n_watch`` lowest are watched.
+
+    ``follow="label"``: a track is the mode carrying one single-point label (``5.F``) at every speed,
+    so it keeps its label through crossings and veerings, as in the paper's fans; the MAC judges every
+    step, and a step where the labelled mode is not the MAC's clear continuation (a veering that
+    exchanges the modes' character, or an unresolved step) is marked ambiguous.
+    ``follow="shape"``: a track is the continuous eigenvalue branch (Hungarian MAC assignment); its
+    name is its label where it starts, and its label may change on the way.
+    """
+    if follow not in FOLLOW:
+        raise ValueError(f"follow must be one of {FOLLOW}, got {follow!r}")
+    n_pts = len(speeds_hz)
+    idx_rows: list[list[int]] = []
+    mac_rows: list[list[float]] = []
+    amb_rows: list[list[bool]] = []
+    names: list[str] = []
+
+    def born(p: int, j: int) -> int:
+        base = labels[p][j]
+        if follow == "label" and base in names:
+            t = names.index(base)  # a label that comes back continues its track
+        else:
+            name, k = base, 2
+            while name in names:
+                name, k = f"{base}#{k}", k + 1
+            names.append(name)
+            idx_rows.append([-1] * n_pts)
+            mac_rows.append([np.nan] * n_pts)
+            amb_rows.append([False] * n_pts)
+            t = len(names) - 1
+        idx_rows[t][p], mac_rows[t][p] = j, 1.0
+        return t
+
+    live = {j: born(0, j) for j in range(len(eigenvalues[0]))}  # mode index -> track
+    ref = shapes[0]
+    for p in range(1, n_pts):
+        old_modes = np.array(sorted(live))
+        forced = None
+        if follow == "label":
+            where = {lab: j for j, lab in enumerate(labels[p])}
+            forced = np.array([where.get(names[live[i]], -1) for i in old_modes])
+        step = match(ref[:, old_modes], shapes[p], eigenvalues[p], old_modes < n_watch, n_watch, forced,
+                     mac_min, margin, mac_break)
+        nxt = {}
+        for k, i in enumerate(old_modes):
+            t = live[i]
+            j = int(step.new_of[k])
+            amb_rows[t][p] = not step.confident[k]
+            if j >= 0:
+                nxt[j] = t
+                idx_rows[t][p], mac_rows[t][p] = j, step.value[k]
+        for j in range(len(eigenvalues[p])):
+            if j not in nxt:
+                nxt[j] = born(p, j)
+                if j < n_watch:
+                    amb_rows[nxt[j]][p] = True
+        live, ref = nxt, step.ref_next
+    return Tracks(np.asarray(speeds_hz, float), tuple(names), np.array(idx_rows), np.array(mac_rows),
+                  np.array(amb_rows))
