@@ -22,6 +22,9 @@ the constant geometric-stiffness correction :func:`tension_correction`.
 
 from __future__ import annotations
 
+from dataclasses import replace
+from functools import lru_cache
+
 import numpy as np
 
 from h9.config import BladeConfig, RotorConfig
@@ -47,13 +50,17 @@ def _rotation_compliance(c: dict[str, float]) -> np.ndarray:
     return np.diag([c["rx"], c["ry"], c["rz"]])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _frame_with_x(n: np.ndarray) -> np.ndarray:
     """A right-handed orthonormal frame whose x axis is the unit vector n."""
     n = n / np.linalg.norm(n)
     helper = np.eye(3)[int(np.argmin(np.abs(n)))]
-    y = np.cross(helper, n)
+    y = _cross(helper, n)
     y /= np.linalg.norm(y)
-    return np.column_stack([n, y, np.cross(n, y)])
+    return np.column_stack([n, y, _cross(n, y)])
 
 
 def _elastic_rotations(C: np.ndarray, hinge: np.ndarray | None) -> list[tuple[str, np.ndarray, float]]:
@@ -111,53 +118,26 @@ def _segment_inertia(blade: BladeConfig, length: float, frame: np.ndarray) -> np
     return frame @ local @ frame.T
 
 
-def blade_joints(
-    blade: BladeConfig,
-    rotor: RotorConfig,
-    omega: float,
-    k: int,
-    parent: int,
-    first: int,
-    hub: Joint,
-    hub_position: np.ndarray,
-    azimuth: float,
-) -> list[Joint]:
-    """Joints of blade k (0-based) at ``azimuth`` (rad) on the hub link ``parent`` (the Joint ``hub``), root at
-    ``hub_position``; global joint indices start at ``first``.
-
-    The piece of blade inboard of the first station (clamped blades) is attached rigidly to ``hub``.
-    """
-    hub_frame = hub.frame
-    B = hub_frame @ rot_z(azimuth)
+@lru_cache(maxsize=16)
+def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple[Joint, ...], Joint]:
+    """One blade in blade axes (root at the origin, parents local): its joints and the rigid root piece."""
     pitch = np.deg2rad(rotor.pitch_deg)
-    P = B @ rot_x(pitch)
+    B = np.eye(3)
+    rot_pitch = rot_x(pitch)
+    P = rot_pitch
     bearing = blade.pitch_bearing_m if blade.pitch_bearing_m is not None else -1.0
     L = blade.length_m
     s = stations(blade)
     ends = np.concatenate([s[1:], [L]])
     cells = np.concatenate([[0.0], 0.5 * (s[1:] + s[:-1]), [0.5 * (s[-1] + L)]])
     joints: list[Joint] = []
-    frame0 = P if bearing < 0 else B
-    hub.add_body(blade.mass_per_length_kg_m * s[0], hub_position + B[:, 0] * 0.5 * s[0],
-                 _segment_inertia(blade, s[0], frame0))
+    root = Joint("root", "R", "R", "x", -1, np.zeros(3), np.eye(3))
+    root.add_body(blade.mass_per_length_kg_m * s[0], np.array([0.5 * s[0], 0.0, 0.0]),
+                  _segment_inertia(blade, s[0], P if bearing < 0 else B))
 
     def add(label, family, kind, axis, x, frame, stiffness=0.0):
-        idx = first + len(joints)
-        joints.append(
-            Joint(
-                label=f"b{k + 1}.{label}",
-                family=family,
-                kind=kind,
-                axis=axis,
-                parent=parent if not joints else idx - 1,
-                position=hub_position + B[:, 0] * x,
-                frame=frame,
-                stiffness=stiffness,
-                blade=k,
-                blade_dof=len(joints),
-                radius_m=x,
-            )
-        )
+        joints.append(Joint(label, family, kind, axis, len(joints) - 1, np.array([x, 0.0, 0.0]), frame,
+                            stiffness, blade_dof=len(joints), radius_m=x))
 
     d3 = np.deg2rad(rotor.delta3_deg)
     hinges = {}
@@ -167,7 +147,6 @@ def blade_joints(
         if round(blade.lag_hinge_m, 12) in hinges:
             raise ValueError("flap and lag hinge at the same radius are not supported")
         hinges[round(blade.lag_hinge_m, 12)] = ("lag_hinge", "L", np.array([0.0, 0.0, 1.0]))
-    rot_pitch = rot_x(pitch)
     for i, (x, a, b) in enumerate(zip(s, cells[:-1], cells[1:])):
         outboard = x >= bearing - 1e-12
         frame = P if outboard else B
@@ -190,9 +169,43 @@ def blade_joints(
         seg = joints[-1]
         length = ends[i] - x
         seg.mass = blade.mass_per_length_kg_m * length
-        seg.com = hub_position + B[:, 0] * (x + 0.5 * length)
+        seg.com = np.array([x + 0.5 * length, 0.0, 0.0])
         seg.inertia = _segment_inertia(blade, length, frame)
-    return joints
+    return tuple(joints), root
+
+
+def blade_joints(
+    blade: BladeConfig,
+    rotor: RotorConfig,
+    omega: float,
+    k: int,
+    parent: int,
+    first: int,
+    hub: Joint,
+    hub_position: np.ndarray,
+    azimuth: float,
+) -> list[Joint]:
+    """Joints of blade k (0-based) at ``azimuth`` (rad) on the hub link ``parent`` (the Joint ``hub``), root at
+    ``hub_position``; global joint indices start at ``first``.
+
+    The piece of blade inboard of the first station (clamped blades) is attached rigidly to ``hub``.
+    """
+    local, root = _layout(blade, rotor, omega)
+    B = hub.frame @ rot_z(azimuth)
+    hub.add_body(root.mass, hub_position + B @ root.com, B @ root.inertia @ B.T)
+    return [
+        replace(
+            j,
+            label=f"b{k + 1}.{j.label}",
+            parent=parent if j.parent < 0 else first + j.parent,
+            position=hub_position + B @ j.position,
+            frame=B @ j.frame,
+            blade=k,
+            com=hub_position + B @ j.com,
+            inertia=B @ j.inertia @ B.T,
+        )
+        for j in local
+    ]
 
 
 def tension_correction(blade: BladeConfig, omega: float, joints: list[Joint], frame: np.ndarray) -> np.ndarray:

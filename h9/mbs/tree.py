@@ -21,10 +21,17 @@ import numpy as np
 
 Axis = Literal["x", "y", "z"]
 
-RELATIVE_EPSILON = 1e-6
-"""Finite-difference step of Exudyn's numerical Jacobian, relative to max(|q|, MINIMUM_COORDINATE)."""
+RELATIVE_EPSILON = 1e-3
+"""Finite-difference step of Exudyn's numerical Jacobian, relative to max(|q|, MINIMUM_COORDINATE).
+
+Exudyn differentiates by forward differences (error proportional to the step); :func:`linearize`
+combines the Jacobians for steps e and 2 e (Richardson: 2 J(e) - J(2 e)), which cancels that
+error. Measured on the H9 (32 segments, 40 modes): with steps of 1e-5 m or rad the eigenvalues
+agree with those for 3e-5 to 4e-8 relative (free-body modes included; 5e-7 against 1e-6, where
+round-off starts to show), and turning the rotor by 36 deg changes none by more than 6e-8. A
+single forward difference with the best step is ~3e-6 off on the free-body modes."""
 MINIMUM_COORDINATE = 1e-2
-"""Coordinate size (m or rad) below which the step is RELATIVE_EPSILON * MINIMUM_COORDINATE = 1e-8."""
+"""Coordinate size (m or rad) below which the step is RELATIVE_EPSILON * MINIMUM_COORDINATE = 1e-5."""
 
 
 @dataclass
@@ -82,11 +89,11 @@ _TYPES = {
 }
 
 
-def simulation_settings() -> exu.SimulationSettings:
-    """Quiet settings with the documented finite-difference parameters."""
+def simulation_settings(step_factor: float = 1.0) -> exu.SimulationSettings:
+    """Quiet settings with the documented finite-difference parameters (step times ``step_factor``)."""
     s = exu.SimulationSettings()
     nd = s.staticSolver.newton.numericalDifferentiation
-    nd.relativeEpsilon = RELATIVE_EPSILON
+    nd.relativeEpsilon = RELATIVE_EPSILON * step_factor
     nd.minimumCoordinateSize = MINIMUM_COORDINATE
     s.staticSolver.verboseMode = 0
     s.solutionSettings.writeSolutionToFile = False
@@ -176,7 +183,11 @@ def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.n
     """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and the reference speeds."""
     sd = tree.mbs.systemData
     sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
-    M, K, D = tree.mbs.ComputeLinearizedSystem(simulation_settings())
+    M, K1, D1 = tree.mbs.ComputeLinearizedSystem(simulation_settings())
+    sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
+    _, K2, D2 = tree.mbs.ComputeLinearizedSystem(simulation_settings(2.0))
+    K = 2.0 * np.asarray(K1) - np.asarray(K2)
+    D = 2.0 * np.asarray(D1) - np.asarray(D2)
     free = np.array([not j.driven for j in tree.joints])
     sel = np.ix_(free, free)
-    return np.asarray(M)[sel], np.asarray(D)[sel], np.asarray(K)[sel]
+    return np.asarray(M)[sel], D[sel], K[sel]
