@@ -1,0 +1,292 @@
+"""Finite-element model of the complete free-flying H9 in mixed coordinates.
+
+DOFs: the fuselage (``fus.x|y|z``: translation of the point at the hub's nominal position, the origin;
+``fus.rx|ry|rz``: small rotations about the basic axes), the suspension (``susp.u|v|w``: translation of
+the shaft's lower end relative to the fuselage, ``susp.alpha|beta``: tilt, ``susp.gamma``: drive-train
+torsion), all inertial, and the blade DOFs relative to the rotating hub frame of each blade.
+
+Kinematics. The rigid massless shaft carries the hub: its small rotation is theta_h = theta_f + (alpha,
+beta, gamma) and its translation d_h = d_f + (u, v, w) + (alpha, beta, gamma) x (O - S) with S the
+suspension point. A blade point at X + u in its frame (azimuth psi_k = Omega t + psi_k0) is at
+R = d_h + Lambda(theta_h) R_z(psi_k) (X + u), Lambda = I + [theta]x + 1/2 [theta]x^2. The kinetic energy
+to second order is T = 1/2 z'^T M(t) z' + z'^T C(t) z + 1/2 z^T E(t) z, and Lagrange's equations of
+this periodic system are
+
+    M z'' + (M' + C - C^T) z' + (C' - E + K_V) z = 0.
+
+The first-order part of R is the blade's FE kinetic energy applied to the blade displacement plus the
+rigid field of the hub motion; the second-order terms (hub rotation times blade motion, hub rotation
+squared) are added with the blade's translational mass. M' and C' are taken by a 4th-order central
+difference in time. Evaluated at one instant this is the paper's frozen linearization; ``at_azimuth``
+gives the same at any other rotor azimuth (for Floquet).
+
+Suspension stiffness, eq. (3): c_i = m_i (2 pi f_s c^_i)^2 with m_i the rotor mass (u, v, w) and the
+rotor's moments of inertia about the suspension point (alpha, beta, gamma), computed from the blade
+mass matrices. Free-body springs at the total CG: translations along the basic axes with the total
+mass, rotations about the principal axes with the principal inertias. The tail rotor adds only its
+spin: the gyroscopic matrix -[h]x on the fuselage rotation rates, h = J_s Omega_tr (+-e_y).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from h9.config import ModelConfig
+from h9.linear import LinearSystem
+from h9.structure.assembly import blade_azimuths, rotor_blade
+from h9.structure.blade import BladeMatrices
+from h9.structure.rigid_body import principal_axes, rigid_body_mass, skew
+
+FIXED_LABELS = ("fus.x", "fus.y", "fus.z", "fus.rx", "fus.ry", "fus.rz",
+                "susp.u", "susp.v", "susp.w", "susp.alpha", "susp.beta", "susp.gamma")
+FIXED_FAMILY = ("R",) * 6 + ("U",) * 6
+NF = len(FIXED_LABELS)
+
+
+def _rz(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class _BladeFields:
+    """Rigid fields of one blade in its full DOF space (n_full x 3 each) and its mass integrals."""
+
+    translation: np.ndarray  # unit translations along the blade-frame axes
+    rotation: np.ndarray  # unit small rotations about the blade-frame axes
+    linear: np.ndarray  # translation fields x * e_j (for the second-order terms)
+    mass_kg: float
+    second_moment_kg_m2: float  # sum m x^2
+
+
+def _blade_fields(bm: BladeMatrices) -> _BladeFields:
+    n = len(bm.copy_x)
+    tr = np.zeros((6 * n, 3))
+    rot = np.zeros((6 * n, 3))
+    lin = np.zeros((6 * n, 3))
+    for k, x in enumerate(bm.copy_x):
+        u, v, w, rx, ry, rz = (6 * k + j for j in range(6))
+        tr[[u, v, w], [0, 1, 2]] = 1.0
+        # rotation eta: translation eta x (x e_x) = x (0, eta_z, -eta_y), section rotation eta
+        rot[rx, 0] = 1.0
+        rot[w, 1], rot[ry, 1] = -x, 1.0
+        rot[v, 2], rot[rz, 2] = x, 1.0
+        # translation fields x e_j with their slopes (ry = -w', rz = v')
+        lin[u, 0] = x
+        lin[v, 1], lin[rz, 1] = x, 1.0
+        lin[w, 2], lin[ry, 2] = x, -1.0
+    Mt = bm.full_Mt
+    mass = float(tr[:, 0] @ Mt @ tr[:, 0])
+    i2 = float(lin[:, 0] @ Mt @ lin[:, 0])
+    return _BladeFields(tr, rot, lin, mass, i2)
+
+
+def hub_maps(cfg: ModelConfig) -> tuple[np.ndarray, np.ndarray]:
+    """A_d, A_theta (3 x 12): hub translation and small rotation from the fixed-frame DOFs."""
+    assert cfg.suspension is not None
+    arm = -np.asarray(cfg.suspension.point_m)  # O - S
+    A_d = np.zeros((3, NF))
+    A_t = np.zeros((3, NF))
+    A_d[:, 0:3] = np.eye(3)
+    A_d[:, 6:9] = np.eye(3)
+    A_d[:, 9:12] = -skew(arm)  # alpha x arm = -[arm]x alpha
+    A_t[:, 3:6] = np.eye(3)
+    A_t[:, 9:12] = np.eye(3)
+    return A_d, A_t
+
+
+def rotor_rigid_inertia(bm: BladeMatrices, fields: _BladeFields, cfg: ModelConfig, point: np.ndarray) -> np.ndarray:
+    """6 x 6 rigid-body mass matrix of the (non-spinning) rotor for translation/rotation about ``point``."""
+    Mr = np.zeros((6, 6))
+    for psi in blade_azimuths(cfg):
+        R = _rz(psi)
+        # a rigid motion (t, r) about point: blade-frame translation R^T (t + r x (O - point)), rotation R^T r
+        B = np.hstack([fields.translation @ R.T, fields.translation @ R.T @ (-skew(-point)) + fields.rotation @ R.T])
+        Mr += B.T @ bm.full_M @ B
+    return Mr
+
+
+def suspension_stiffness(cfg: ModelConfig, rotor_inertia: np.ndarray) -> np.ndarray:
+    """Diagonal suspension stiffness (N/m, N m/rad) from eq. (3) with the rotor's m_i."""
+    assert cfg.suspension is not None
+    m_i = np.diag(rotor_inertia)
+    f = cfg.suspension.factor * np.asarray(cfg.suspension.normalised_hz)
+    return m_i * (2.0 * math.pi * f) ** 2
+
+
+class HelicopterModel:
+    """The coupled H9 at rotor speed ``omega`` (rad/s); ``system(psi1)`` linearizes at blade-1 azimuth psi1."""
+
+    def __init__(self, cfg: ModelConfig, speed_hz: float):
+        if cfg.fuselage is None or cfg.suspension is None or cfg.blade is None:
+            raise ValueError("the helicopter model needs [blade], [fuselage] and [suspension]")
+        self.cfg = cfg
+        self.omega = 2.0 * math.pi * speed_hz
+        self.bm = rotor_blade(cfg)
+        self.fields = _blade_fields(self.bm)
+        self.A_d, self.A_t = hub_maps(cfg)
+        self.nb = len(self.bm.dof_names)
+        self.n_blades = cfg.rotor.n_blades
+        self.n = NF + self.n_blades * self.nb
+        self._constant_parts()
+        bm, w = self.bm, self.omega
+        self._blade_blocks = (bm.M, 0.5 * w * bm.G, -(w**2) * bm.Kw)
+
+    # ---- parts that do not depend on time ---------------------------------------------------------
+
+    def _constant_parts(self) -> None:
+        cfg, bm, w = self.cfg, self.bm, self.omega
+        fus, sus = cfg.fuselage, cfg.suspension
+        assert fus is not None and sus is not None
+        n = self.n
+        # kinetic forms of the fuselage (DOFs 0..5); shaft and hub are massless
+        self.M0 = np.zeros((n, n))
+        self.M0[:6, :6] = rigid_body_mass(fus.mass_kg, np.asarray(fus.cg_m), np.diag(fus.inertia_kg_m2))
+        # potential energy: blades (relative DOFs), suspension, free-body springs
+        self.KV = np.zeros((n, n))
+        kb = bm.K0 + w**2 * bm.KN
+        for k in range(self.n_blades):
+            s = self._blade_slice(k)
+            self.KV[s, s] = kb
+        point = np.asarray(sus.point_m)
+        self.rotor_inertia_at_suspension = rotor_rigid_inertia(bm, self.fields, cfg, point)
+        c = suspension_stiffness(cfg, self.rotor_inertia_at_suspension)
+        self.KV[6:12, 6:12] += np.diag(c)
+        self.KV[:6, :6] += self._free_body_springs()
+        # tail-rotor gyroscopics on the fuselage rotation rates
+        self.G_tail = np.zeros((n, n))
+        tr = cfg.tail_rotor
+        if tr is not None and tr.spinning:
+            h = tr.spin_sign * tr.spin_inertia_kg_m2 * tr.speed_ratio * w * np.array([0.0, 1.0, 0.0])
+            self.G_tail[3:6, 3:6] = -skew(h)
+
+    def total_mass_properties(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """Total mass (kg), CG (m) and inertia about the CG in basic axes (kg m^2) of the non-spinning H9."""
+        fus = self.cfg.fuselage
+        assert fus is not None
+        Mr = rotor_rigid_inertia(self.bm, self.fields, self.cfg, np.zeros(3))
+        Mt = rigid_body_mass(fus.mass_kg, np.asarray(fus.cg_m), np.diag(fus.inertia_kg_m2)) + Mr
+        m = Mt[0, 0]
+        cg = np.array([Mt[5, 1], Mt[3, 2], Mt[4, 0]]) / m  # M_theta_d = m [cg]x
+        J_origin = Mt[3:, 3:]
+        J_cg = J_origin + m * skew(cg) @ skew(cg)
+        return m, cg, J_cg
+
+    def _free_body_springs(self) -> np.ndarray:
+        fus = self.cfg.fuselage
+        assert fus is not None
+        m, cg, J = self.total_mass_properties()
+        inertias, axes = principal_axes(J)
+        kt = m * (2.0 * math.pi * np.asarray(fus.free_body_translation_hz)) ** 2
+        kr = inertias * (2.0 * math.pi * np.asarray(fus.free_body_rotation_hz)) ** 2
+        # translation of the CG: d + theta x cg = d - [cg]x theta
+        B = np.hstack([np.eye(3), -skew(cg)])
+        K = B.T @ np.diag(kt) @ B
+        K[3:, 3:] += axes @ np.diag(kr) @ axes.T
+        return K
+
+    def _blade_slice(self, k: int) -> slice:
+        return slice(NF + k * self.nb, NF + (k + 1) * self.nb)
+
+    # ---- time-dependent kinetic forms -------------------------------------------------------------
+
+    def kinetic_forms(self, t: float, psi1: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M(t), C(t), E(t) of T = 1/2 z'Mz' + z'Cz + 1/2 zEz with blade 1 at psi1 + Omega t."""
+        w, bm, fl = self.omega, self.bm, self.fields
+        M = self.M0.copy()
+        C = np.zeros_like(M)
+        E = np.zeros_like(M)
+        Mf, Mt = bm.full_M, bm.full_Mt
+        C0 = 0.5 * w * bm.full_G
+        E0 = -(w**2) * bm.full_Kw
+        T = bm.T
+        f = slice(0, NF)
+        La = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])  # La eta = e_y x eta
+        Lc = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 0.0, 0.0]])  # (La eta) x e_z
+        Sb = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+        De = np.diag([1.0, 0.0, 1.0])
+        wz = w * skew(np.array([0.0, 0.0, 1.0]))
+        n_blades = self.n_blades
+        # constant blade blocks (the fixed-hub blade): T^T M T, T^T C0 T, T^T E0 T
+        Mbb, Cbb, Ebb = self._blade_blocks
+        TMf, TC0, TC0t, TE0 = T.T @ Mf, T.T @ C0, T.T @ C0.T, T.T @ E0
+        lin_Mt_T = fl.linear.T @ Mt @ T  # 3 x nb: sum m x e_j . u
+        for k in range(n_blades):
+            psi = psi1 + w * t + 2.0 * math.pi * k / n_blades
+            Rt = _rz(psi).T
+            Rt_dot = -wz @ Rt
+            # first order: blade displacement u = P q_f + T q_b, with P the rigid field of the hub motion
+            P = fl.translation @ Rt @ self.A_d + fl.rotation @ Rt @ self.A_t
+            Pd = fl.translation @ Rt_dot @ self.A_d + fl.rotation @ Rt_dot @ self.A_t
+            b = self._blade_slice(k)
+            MP, MPd, C0P, E0P = Mf @ P, Mf @ Pd, C0 @ P, E0 @ P
+            M[f, f] += P.T @ MP
+            M[f, b] += MP.T @ T
+            M[b, f] += TMf @ P
+            M[b, b] += Mbb
+            # C = Q^T M Q' + Q^T C0 Q  (Q' has only the fixed columns Pd)
+            C[f, f] += P.T @ MPd + P.T @ C0P
+            C[b, f] += TMf @ Pd + TC0 @ P
+            C[f, b] += P.T @ C0 @ T
+            C[b, b] += Cbb
+            # E = Q'^T M Q' + Q'^T C0 Q + Q^T C0^T Q' + Q^T E0 Q
+            E[f, f] += Pd.T @ MPd + Pd.T @ C0P + P.T @ (C0.T @ Pd) + P.T @ E0P
+            E[f, b] += Pd.T @ C0 @ T + (TE0 @ P).T
+            E[b, f] += TC0t @ Pd + TE0 @ P
+            E[b, b] += Ebb
+            # second order, translational mass: eta = Rt A_t q_f (hub rotation in blade axes)
+            Et = Rt @ self.A_t  # 3 x 12
+            # (a) m v0.(eta' x u) and (d) m v0.(eta x u'), v0 = Omega x e_y
+            Cfb = w * Et.T @ La.T @ lin_Mt_T
+            C[f, b] += Cfb
+            C[b, f] += Cfb.T
+            # (c) m v0.(eta x (Omega e_z x u)) = -Omega^2 sum m x u_y eta_z
+            Efb = w**2 * Et.T @ Lc.T @ lin_Mt_T
+            E[f, b] += Efb
+            E[b, f] += Efb.T
+            # (b) 1/2 Omega I2 (eta'_x eta_y + eta'_y eta_x) and (e) -1/2 Omega^2 I2 (eta_x^2 + eta_z^2)
+            C[f, f] += 0.5 * w * fl.second_moment_kg_m2 * Et.T @ Sb @ Et
+            E[f, f] += -(w**2) * fl.second_moment_kg_m2 * Et.T @ De @ Et
+        return M, C, E
+
+    def system(self, psi1: float | None = None) -> LinearSystem:
+        """Frozen linearization with blade 1 at azimuth ``psi1`` (rad; default rotor.azimuth_deg)."""
+        if psi1 is None:
+            psi1 = math.radians(self.cfg.rotor.azimuth_deg)
+        M, C, E = self.kinetic_forms(0.0, psi1)
+        if self.omega > 0:
+            h = 1e-3 / self.omega
+            forms = [self.kinetic_forms(s * h, psi1) for s in (-2, -1, 1, 2)]
+            Md = (forms[0][0] - 8 * forms[1][0] + 8 * forms[2][0] - forms[3][0]) / (12 * h)
+            Cd = (forms[0][1] - 8 * forms[1][1] + 8 * forms[2][1] - forms[3][1]) / (12 * h)
+        else:
+            Md = Cd = np.zeros_like(M)
+        D = Md + C - C.T + self.G_tail
+        K = Cd - E + self.KV
+        M = 0.5 * (M + M.T)
+        nb, n_bl = self.nb, self.n_blades
+        labels = FIXED_LABELS + tuple(f"b{k + 1}.{name}" for k in range(n_bl) for name in self.bm.dof_names)
+        return LinearSystem(
+            M=M,
+            D=D,
+            K=K,
+            dof_labels=labels,
+            dof_family=FIXED_FAMILY + self.bm.dof_family * n_bl,
+            blade_index=np.r_[-np.ones(NF, dtype=int), np.repeat(np.arange(n_bl), nb)],
+            blade_dof=np.r_[-np.ones(NF, dtype=int), np.tile(np.arange(nb), n_bl)],
+            dof_position_m=np.r_[np.full(NF, np.nan), np.tile(self.bm.dof_position_m, n_bl)],
+            omega_rad_s=self.omega,
+            blade_azimuths_rad=tuple(psi1 + 2.0 * math.pi * k / n_bl for k in range(n_bl)),
+            meta={"model": self.cfg.name, "method": "fem", "n_elements": len(self.bm.node_x) - 1,
+                  "tension": self.cfg.blade.tension if self.cfg.blade else None,
+                  "suspension_stiffness": suspension_stiffness(self.cfg, self.rotor_inertia_at_suspension).tolist()},
+            at_azimuth=self.system,
+        )
+
+
+def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
+    """Frozen FEM linearization of the helicopter ``cfg`` at ``speed_hz`` (Hz), blade 1 at rotor.azimuth_deg."""
+    return HelicopterModel(cfg, speed_hz).system()
