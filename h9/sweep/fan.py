@@ -220,6 +220,6 @@ def write(fan: Fan, out_dir: str | Path) -> tuple[Path, Path]:
         w.writeheader()
         for cf in fan.cases:
             for row in cf.rows():
-                w.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
+                w.writerow({k: (f"{v:.15g}" if isinstance(v, float) else v) for k, v in row.items()})
     json_path.write_text(json.dumps(fan.meta, indent=2, default=str) + "\n")
     return csv_path, json_path
