@@ -130,12 +130,14 @@ def _check(name: str, values: Iterable[float], ok: Callable[[float], bool], what
 
 def derivatives(P: Sequence[float], gamma: Sequence[float], mu: Sequence[float],
                 theta_q: Sequence[float] = (0.0,), *, n_modes: int = 2, n_harmonics: int = 3, n_points: int = 32,
-                aero: Aerodynamics | None = None, n_elements: int = 32) -> FlapResults:
+                aero: Aerodynamics | None = None, n_elements: int = 32,
+                coefficient_harmonics: int | None = None) -> FlapResults:
     """Appendix C derivatives of the uniform cantilever blade for every combination of the inputs.
 
     ``P``: first rotating flap frequency per rev (>= 1; ``inf`` = no flapping); ``gamma``: Lock number;
     ``mu``: advance ratio; ``theta_q``: pitch-flap coupling of mode 1 (theta_q2 = 0.16 theta_q1; may be
     -inf). Blade modes come from h9's FE beam (:func:`h9.flap.blade_modes.uniform_cantilever`).
+    ``coefficient_harmonics``: see :func:`h9.flap.balance.solve` (default: the report's [Pi]).
     """
     from h9.flap.blade_modes import uniform_cantilever
 
@@ -150,7 +152,8 @@ def derivatives(P: Sequence[float], gamma: Sequence[float], mu: Sequence[float],
     records, responses = [], []
     for p, g, q, m in itertools.product(P, gamma, theta_q, mu):
         modes = None if math.isinf(p) else uniform_cantilever(float(p), n_modes, n_elements)
-        resp = solve(modes, g, m, q, n_harmonics=n_harmonics, n_points=n_points, aero=aero)
+        resp = solve(modes, g, m, q, n_harmonics=n_harmonics, n_points=n_points, aero=aero,
+                     coefficient_harmonics=coefficient_harmonics)
         records.append(_record(p, g, m, q, resp))
         responses.append(resp)
     return FlapResults(records, responses, {"blade": "uniform cantilever (FEM)", "modes": n_modes,
