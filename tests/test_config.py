@@ -1,0 +1,156 @@
+"""Configuration: loading, overrides and every kind of bad input named in one clear line."""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from h9 import config
+from h9.cli import main
+
+GOOD_BLADE = """
+name = "b"
+[blade]
+length_m = 8.0
+width_m = 0.2
+thickness_m = 0.05
+youngs_modulus_pa = 7e10
+shear_modulus_pa = 2.7e10
+density_kg_m3 = 2796.0
+torsion_factor = 0.843
+flap_hinge_m = 0.25
+lag_hinge_m = 0.5
+pitch_bearing_m = 0.75
+[rotor]
+n_blades = 1
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    p = tmp_path / "model.toml"
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize("name", config.bundled_models())
+def test_bundled_models_load(name):
+    cfg = config.load(name)
+    assert cfg.name == name
+
+
+def test_paper_configuration():
+    cfg = config.load("models/h9.toml")
+    assert cfg.kind == "helicopter"
+    assert (cfg.rotor.pitch_deg, cfg.rotor.delta3_deg, cfg.rotor.n_blades) == (15.0, -15.0, 5)
+    assert cfg.suspension.kind == "orthotropic" and cfg.suspension.factor == 1.0
+    assert cfg.blade.torsion_constant_m4 == pytest.approx(0.843 * 0.2 * 0.05**3 / 3)
+    assert cfg.blade.mass_kg * 5 == pytest.approx(1118.4)
+
+
+def test_overrides_from_file_and_api(tmp_path):
+    cfg = config.load("h9", {"rotor.pitch_deg": 30, "suspension.kind": "isotropic", "tail_rotor.spinning": False})
+    assert cfg.rotor.pitch_deg == 30.0 and isinstance(cfg.rotor.pitch_deg, float)
+    assert cfg.suspension.normalised_hz == (2.0, 2.0, 3.0, 4.0, 4.0, 5.0)
+    assert cfg.tail_rotor.spinning is False
+    again = cfg.replace(**{"suspension.factor": 10})
+    assert again.suspension.factor == 10.0 and again.rotor.pitch_deg == 30.0
+
+
+def test_parse_override_values():
+    assert config.parse_override("rotor.pitch_deg=15") == ("rotor.pitch_deg", 15)
+    assert config.parse_override("suspension.kind=isotropic") == ("suspension.kind", "isotropic")
+    assert config.parse_override('suspension.kind="isotropic"') == ("suspension.kind", "isotropic")
+    assert config.parse_override("tail_rotor.spinning=false") == ("tail_rotor.spinning", False)
+    with pytest.raises(config.ConfigError, match="KEY=VALUE"):
+        config.parse_override("rotor.pitch_deg")
+
+
+def expect_error(tmp_path, text, key, fragment, overrides=None):
+    p = write(tmp_path, text)
+    with pytest.raises(config.ConfigError) as err:
+        config.load(p, overrides)
+    msg = str(err.value)
+    assert str(p) in msg and "\n" not in msg
+    if key:
+        assert err.value.key == key and key in msg
+    assert fragment in msg
+    return msg
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(config.ConfigError, match="not found") as err:
+        config.load(tmp_path / "nope.toml")
+    assert "nope.toml" in str(err.value)
+
+
+def test_toml_syntax_error(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE + "\n[rotor\n", None, "TOML syntax error")
+
+
+def test_unknown_key_with_suggestion(tmp_path):
+    msg = expect_error(tmp_path, GOOD_BLADE.replace("width_m", "widht_m"), "blade.widht_m", "unknown key")
+    assert "did you mean 'width_m'" in msg
+
+
+def test_unknown_section(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE + "\n[fuselag]\nmass_kg = 1\n", "fuselag", "did you mean 'fuselage'")
+
+
+def test_wrong_type(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE.replace("length_m = 8.0", 'length_m = "8"'), "blade.length_m",
+                 "must be a number")
+    expect_error(tmp_path, GOOD_BLADE.replace("n_blades = 1", "n_blades = 1.5"), "rotor.n_blades",
+                 "must be an integer")
+
+
+@pytest.mark.parametrize("field", ["length_m", "density_kg_m3", "youngs_modulus_pa", "thickness_m"])
+def test_non_positive(tmp_path, field):
+    text = "\n".join(
+        f"{field} = -1.0" if line.startswith(f"{field} ") else line for line in GOOD_BLADE.splitlines()
+    )
+    expect_error(tmp_path, text, f"blade.{field}", "must be positive")
+
+
+@pytest.mark.parametrize("value", ["nan", "inf", "-inf"])
+def test_nan_and_inf(tmp_path, value):
+    expect_error(tmp_path, GOOD_BLADE.replace("width_m = 0.2", f"width_m = {value}"), "blade.width_m",
+                 "must be finite")
+
+
+def test_hinge_outside_blade(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE.replace("flap_hinge_m = 0.25", "flap_hinge_m = 9.0"), "blade.flap_hinge_m",
+                 "inside the blade")
+
+
+def test_hinges_in_wrong_order(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE.replace("lag_hinge_m = 0.5", "lag_hinge_m = 0.1"), "blade.lag_hinge_m",
+                 "inboard of blade.flap_hinge_m")
+
+
+def test_bad_choice_and_bad_override(tmp_path):
+    expect_error(tmp_path, GOOD_BLADE, "rotor.pitch_dg", "did you mean 'pitch_deg'", {"rotor.pitch_dg": 3.0})
+    expect_error(tmp_path, GOOD_BLADE, "suspension.factor", "no [suspension] section", {"suspension.factor": 10})
+    with pytest.raises(config.ConfigError, match="must be one of 'orthotropic', 'isotropic'"):
+        config.load("h9", {"suspension.kind": "isotropc"})
+    with pytest.raises(config.ConfigError, match="rotor.pitch_deg: must be finite"):
+        config.load("h9", {"rotor.pitch_deg": math.nan})
+
+
+def test_cli_bad_input_exits_2_with_one_line(tmp_path, capsys):
+    p = write(tmp_path, GOOD_BLADE.replace("density_kg_m3 = 2796.0", "density_kg_m3 = -2796.0"))
+    assert main(["modes", str(p), "--format", "json"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "blade.density_kg_m3: must be positive" in err and str(p) in err
+    assert main(["modes", "h9", "--set", "rotor.delta3_dg=-15"]) == 2
+    assert main(["modes", "h9", "--speed", "-1"]) == 2
+    assert main(["modes", "h9", "--nope"]) == 2
+
+
+def test_console_script_missing_file_no_traceback():
+    r = subprocess.run([sys.executable, "-m", "h9.cli", "modes", "models/does-not-exist.toml", "--format", "json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr and r.stderr.strip().count("\n") == 0
+    assert "does-not-exist.toml" in r.stderr
