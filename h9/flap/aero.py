@@ -98,9 +98,12 @@ def periodic_coefficients(modes: FlapModes | None, mu: float, aero: Aerodynamics
     """Sample the eq. 30 integrals at ``n_points`` azimuths; ``modes=None`` means no flap modes (P = inf).
 
     The radial integrals are exact for the piecewise-cubic shapes (6-point Gauss on every segment,
-    split at the reversed-flow boundary r = -mu sin psi, the cutout and the tip loss).
+    split at the reversed-flow boundary r = -mu sin psi, the cutout and the tip loss); with local
+    compressibility the span is cut into 16 more segments.
     """
     inner = np.array([aero.root_cutout, aero.tip_loss])
+    if aero.compressibility == "local":  # not polynomial in r: subdivide the span
+        inner = np.linspace(aero.root_cutout, aero.tip_loss, 17)
     if modes is not None:
         bp = modes.breakpoints
         inner = np.concatenate([inner, bp[(bp > aero.root_cutout) & (bp < aero.tip_loss)]])
