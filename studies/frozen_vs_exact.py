@@ -26,15 +26,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from h9 import config  # noqa: E402
-from h9.analysis import analyse, stability  # noqa: E402
+from h9.analysis import analyse, mbc, stability  # noqa: E402
 from h9.build import linear_system  # noqa: E402
 from h9.linear import LinearSystem  # noqa: E402
+from h9.modes import solve  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "stability"
 FACTORS = {"soft": 1.0, "medium": 10.0, "stiff": 100.0}
 ANALYSES = ("frozen", "mbc")
 Bands = list[tuple[float, float]]
+GROWTH_TOL = 0.01
+"""1/s: a mode counts as unstable above this growth rate (doubling in under 70 s)."""
+FREE_BODY_HZ = 0.2
+"""Modes below this are the free-body modes on their tiny springs: fragile in every variant and with
+spurious damping of either sign (GUIDE section 4; up to 0.05 1/s in the Exudyn frozen H9); left out."""
 
 
 def available_method(cfg: config.ModelConfig) -> str:
@@ -49,8 +55,17 @@ def available_method(cfg: config.ModelConfig) -> str:
 
 
 def least_stable(system: LinearSystem, analysis: str, n_modes: int) -> tuple[float, float, float, str]:
-    """(max Re lambda 1/s, its frequency Hz, damping ratio, label) among the lowest n_modes."""
-    modes = analyse(system, analysis, n_modes)
+    """(max Re lambda 1/s, its frequency Hz, damping ratio, label) among the lowest n_modes above
+    FREE_BODY_HZ.
+
+    MBC without its time-invariance check here (it costs a second build); :func:`main` checks once
+    per suspension.
+    """
+    if analysis == "frozen":
+        modes = analyse(system, "frozen", n_modes)
+    else:
+        modes = solve(mbc.mbc_system(system, check=False), n_modes)
+    modes = modes.take(np.flatnonzero(modes.frequency_hz > FREE_BODY_HZ))
     i = int(np.argmax(modes.eigenvalues.real))
     return (float(modes.eigenvalues[i].real), float(modes.frequency_hz[i]), float(modes.damping_ratio[i]),
             modes.labels[i])
@@ -85,8 +100,8 @@ def study(build: Callable[[float], LinearSystem], speeds: np.ndarray, n_modes: i
     bands = {}
     for a in ANALYSES:
         def g_of(speed: float, a: str = a) -> float:
-            return least_stable(build(speed), a, n_modes)[0]
-        bands[a] = stability.bands_from_samples(speeds, np.array(growth[a]), g_of, xtol=0.005)
+            return least_stable(build(speed), a, n_modes)[0] - GROWTH_TOL
+        bands[a] = stability.bands_from_samples(speeds, np.array(growth[a]) - GROWTH_TOL, g_of, xtol=0.005)
     return rows, bands
 
 
@@ -107,13 +122,15 @@ def main() -> None:
     fig, axes = plt.subplots(len(FACTORS), 1, figsize=(8, 9), sharex=True)
     for ax, (name, factor) in zip(axes, FACTORS.items()):
         cfg = base.replace(**{"suspension.factor": factor})
+        probe = linear_system(cfg, args.stop, method)
+        variance = mbc.time_variance(probe, probe.at_azimuth(probe.blade_azimuths_rad[0] + 0.9))
         rows, bands = study(lambda s, cfg=cfg: linear_system(cfg, s, method), speeds, args.n)
         all_rows += [{"suspension": name, **r} for r in rows]
-        summary.append((name, factor, bands))
+        summary.append((name, factor, bands, variance))
         for a, style in zip(ANALYSES, ("o-", ".-")):
             g = [float(r["max_re_lambda_1_s"]) for r in rows if r["analysis"] == a]
             ax.plot(speeds, g, style, ms=4, lw=1, label=f"{a}: unstable {fmt(bands[a])} Hz")
-        ax.axhline(0.0, color="k", lw=0.8)
+        ax.axhline(GROWTH_TOL, color="k", lw=0.8)
         ax.set_ylabel("max Re lambda (1/s)")
         ax.set_title(f"H9, {name} suspension (f_s = {factor:g}), {method.upper()} model")
         ax.legend(fontsize=8)
@@ -129,13 +146,15 @@ def main() -> None:
           f"Model: models/h9.toml, {method.upper()} side, suspension factor varied; rotor speed "
           f"{args.start:g}..{args.stop:g} Hz every {args.step:g} Hz, band edges refined to 0.005 Hz; lowest "
           f"{args.n} modes of each analysis. Frozen: the paper's linearization at one instant; exact: the "
-          "multiblade (MBC) system, equal to Floquet.", "",
+          "multiblade (MBC) system, equal to Floquet. Unstable: max Re lambda > "
+          f"{GROWTH_TOL} 1/s among the modes above {FREE_BODY_HZ} Hz (the free-body modes below carry "
+          "numerical damping of either sign; weaker growth is reported in the CSV but not counted).", "",
           "| suspension | f_s | frozen unstable (Hz) | exact unstable (Hz) | frozen only (false alarm) | "
-          "exact only (missed by frozen) |", "|---|---|---|---|---|---|"]
-    for name, factor, bands in summary:
+          "exact only (missed by frozen) | MBC time variance |", "|---|---|---|---|---|---|---|"]
+    for name, factor, bands, variance in summary:
         frozen, exact = bands["frozen"], bands["mbc"]
         md.append(f"| {name} | {factor:g} | {fmt(frozen)} | {fmt(exact)} | {fmt(difference(frozen, exact))} | "
-                  f"{fmt(difference(exact, frozen))} |")
+                  f"{fmt(difference(exact, frozen))} | {variance:.1e} |")
     md += ["", f"Per-speed least-stable modes: frozen_vs_exact.csv. Run time {time.perf_counter() - t0:.0f} s.", ""]
     (OUT / "frozen_vs_exact.md").write_text("\n".join(md))
     print("\n".join(md))

@@ -59,8 +59,12 @@ class PeriodicSystem:
         return PeriodicSystem(base, c, self.fit_error)
 
     @classmethod
-    def from_system(cls, system: LinearSystem, tol: float = 1e-10, max_harmonics: int = 16) -> PeriodicSystem:
-        """Fit the series to ``system.at_azimuth`` (see module docstring)."""
+    def from_system(cls, system: LinearSystem, tol: float = 1e-6, max_harmonics: int = 16) -> PeriodicSystem:
+        """Fit the series to ``system.at_azimuth`` (see module docstring).
+
+        Analytic models fit to ~1e-15; the Exudyn H9's finite-difference matrices carry noise of
+        ~3e-6 (full) and ~4e-9 (reduced to blade modes), which no number of harmonics removes.
+        """
         if system.at_azimuth is None:
             raise ValueError("this LinearSystem has no at_azimuth: its periodic coefficients are unknown")
         psi0 = system.blade_azimuths_rad[0] if system.blade_azimuths_rad else 0.0

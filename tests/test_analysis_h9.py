@@ -1,0 +1,66 @@
+"""Exact analyses on the complete H9: MBC against Floquet at one speed, and MBC against frozen."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from h9 import config
+from h9.analysis import analyse, floquet, mbc
+from h9.analysis.periodic import PeriodicSystem
+from h9.analysis.reduction import reduce
+from h9.build import linear_system
+from h9.linear import LinearSystem
+from h9.modes import _one_per_pair
+
+SPEED_HZ = 6.0
+
+
+def _h9() -> LinearSystem:
+    cfg = config.load(Path(__file__).resolve().parents[1] / "models" / "h9.toml")
+    for method in ("fem", "mbs"):
+        try:
+            return linear_system(cfg, SPEED_HZ, method)
+        except (ImportError, NotImplementedError):
+            continue
+    raise RuntimeError("neither model side builds the H9")
+
+
+@pytest.fixture(scope="module")
+def h9() -> LinearSystem:
+    return _h9()
+
+
+def test_mbc_equals_floquet_on_the_reduced_h9(h9: LinearSystem) -> None:
+    """Issue 4: on the H9 (blades reduced to 6 hub-fixed complex modes each, the same periodic system
+    for both) every Floquet exponent, resolved into the fixed frame, equals an MBC eigenvalue to 1e-6
+    relative (measured: 3.4e-7 on the Exudyn H9, limited by its finite-difference noise); the one
+    exception allowed is a rigid-body mode below 0.1 rad/s, held to 1e-7 rad/s absolute."""
+    red = reduce(h9, 6)
+    periodic = PeriodicSystem.from_system(red)
+    lam, _ = _one_per_pair(*floquet.exponents(red, floquet.monodromy(periodic, n_steps=512), "fixed"))
+    ref = np.linalg.eigvals(mbc.mbc_system(red).state_matrix())
+    ref = ref[ref.imag >= -1e-9]
+    assert len(lam) == len(ref) == red.n_dof
+    for x in lam:
+        nearest = ref[np.argmin(np.abs(ref - x))]
+        err = abs(nearest - x)
+        assert err <= (1e-6 * abs(nearest) if abs(nearest) > 0.1 else 1e-7)
+
+
+def test_exact_and_frozen_h9_differ_as_established(h9: LinearSystem) -> None:
+    """GUIDE section 4: the frozen H9 has the unstable pair near 6.136 Hz (Table 8's 14/15, damping
+    -0.0182); the exact (MBC) spectrum instead has a ground-resonance-like pair near 3.05 Hz with
+    damping about -0.06 and no unstable mode near 6.1 Hz (growth > 0.01 1/s, modes above 0.2 Hz)."""
+    def unstable(modes) -> list[tuple[float, float]]:  # free-body modes < 0.2 Hz: spurious damping
+        return [(f, z) for f, z, lam in zip(modes.frequency_hz, modes.damping_ratio, modes.eigenvalues)
+                if lam.real > 0.01 and f > 0.2]
+
+    frozen = unstable(analyse(h9, "frozen", 40))
+    exact = unstable(analyse(h9, "mbc", 40))
+    assert [round(f, 1) for f, _ in frozen] == [6.1]
+    assert frozen[0][1] == pytest.approx(-0.0182, abs=0.002)
+    assert [round(f, 1) for f, _ in exact] == [3.1]
+    assert exact[0][1] == pytest.approx(-0.06, abs=0.01)
