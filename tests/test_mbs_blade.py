@@ -1,0 +1,164 @@
+"""Exudyn blade chain: paper Tables 3-5, rotating-frame terms, convergence, cross-check with the FEM."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from h9.config import load
+from h9.mbs import blade as chain
+from h9.mbs.assembly import linear_system
+from h9.mbs.rotor import fixed_hub_joints
+from h9.mbs.tree import build
+from h9.modes import solve
+from h9.reference.paper import TABLES, paper_table
+
+
+def table_case(number: int, **overrides):
+    name, speed, table_overrides, _ = TABLES[number]
+    return load(name, {**table_overrides, **overrides}), speed
+
+
+@pytest.fixture(scope="module")
+def blade_tables():
+    """(paper rows, our modes) for Tables 3-5 with the 64-segment chain."""
+    out = {}
+    for number in (3, 4, 5):
+        cfg, speed = table_case(number)
+        assert cfg.blade.n_segments == 64
+        out[number] = (paper_table(number), solve(linear_system(cfg, speed)))
+    return out
+
+
+def paired(rows, modes):
+    """(paper row, our frequency, our label, our damping) for the paper's non-zero modes, in order."""
+    ours = [(f, lab, z) for f, lab, z in zip(modes.frequency_hz, modes.labels, modes.damping_ratio) if f > 1e-3]
+    ref = [r for r in rows if r.freq_hz["fem"] > 0]
+    return [(r, *o) for r, o in zip(ref, ours)]
+
+
+@pytest.mark.parametrize("number", [3, 4, 5])
+def test_gyrblad_within_0p1_percent_up_to_100_hz(blade_tables, number):
+    rows, modes = blade_tables[number]
+    for r, f, _, _ in paired(rows, modes):
+        g = r.freq_hz["fem"]
+        if g <= 100.0:
+            assert f == pytest.approx(g, rel=1e-3), r.mode
+
+
+@pytest.mark.parametrize("number", [3, 4, 5])
+def test_gyrblad_within_0p3_percent_except_high_torsion(blade_tables, number):
+    """Every mode within 0.3 %; the torsion modes above 100 Hz are checked separately (known gap)."""
+    rows, modes = blade_tables[number]
+    assert len(paired(rows, modes)) == len([r for r in rows if r.freq_hz["fem"] > 0])
+    for r, f, _, _ in paired(rows, modes):
+        if r.mode.endswith(".T") and r.freq_hz["fem"] > 100.0:
+            continue
+        assert f == pytest.approx(r.freq_hz["fem"], rel=3e-3), r.mode
+
+
+@pytest.mark.xfail(strict=True, reason="GYRBLAD's 32 linear torsion elements are ~0.35 % high on Table 3's "
+                   "3.T (238.6 Hz) and ~0.3 % on Table 5's 3.T; the chain is close to the converged beam there")
+@pytest.mark.parametrize("number", [3, 5])
+def test_high_torsion_within_0p3_percent(blade_tables, number):
+    rows, modes = blade_tables[number]
+    for r, f, _, _ in paired(rows, modes):
+        assert f == pytest.approx(r.freq_hz["fem"], rel=3e-3), r.mode
+
+
+@pytest.mark.parametrize("number", [3, 5])
+def test_labels_and_order(blade_tables, number):
+    rows, modes = blade_tables[number]
+    assert [lab for _, _, lab, _ in paired(rows, modes)] == [r.mode for r in rows if r.freq_hz["fem"] > 0]
+
+
+@pytest.mark.parametrize("number", [3, 4, 5])
+def test_no_spurious_damping(blade_tables, number):
+    _, modes = blade_tables[number]
+    assert np.max(np.abs(modes.damping_ratio[modes.frequency_hz > 1e-3])) < 1e-6
+
+
+def test_table3_hinge_modes_are_zero(blade_tables):
+    _, modes = blade_tables[3]
+    assert np.all(modes.frequency_hz[:2] < 1e-3) and modes.frequency_hz[2] > 1.0
+
+
+def test_propeller_moment_from_segment_inertia():
+    """Nominal torsion moment and torsional stiffness from the segments' inertia equal the FE terms.
+
+    Per length: moment Omega^2 rho (I_lag - I_flap) sin a cos a, stiffness Omega^2 rho (I_lag - I_flap) cos 2a.
+    """
+    cfg, _ = table_case(5, **{"rotor.pitch_deg": 20.0, "blade.n_segments": 16})
+    b, a, omega = cfg.blade, np.deg2rad(20.0), 2 * np.pi * 6.0
+    joints = fixed_hub_joints(cfg, omega)
+    tree = build(joints)
+    f = tree.residual()
+    from h9.mbs.tree import linearize
+
+    _, _, K = linearize(tree)
+    rho_dI = b.density_kg_m3 * (b.inertia_lag_m4 - b.inertia_flap_m4)
+    for i, j in enumerate(joints):
+        if j.label.endswith(".rx"):
+            outboard = b.length_m - j.radius_m
+            assert f[i] == pytest.approx(-omega**2 * rho_dI * np.sin(a) * np.cos(a) * outboard, rel=1e-9)
+            stiff = K[i - 1, i - 1] - j.stiffness  # K excludes the driven hub
+            assert stiff == pytest.approx(omega**2 * rho_dI * np.cos(2 * a) * outboard, rel=1e-5)
+
+
+def test_nominal_forces_make_the_reference_an_equilibrium():
+    cfg, speed = table_case(4, **{"blade.n_segments": 16})
+    from h9.mbs.assembly import equilibrium_state
+
+    tree = build(fixed_hub_joints(cfg, 2 * np.pi * speed))
+    free = np.array([not j.driven for j in tree.joints])
+    assert np.max(np.abs(tree.residual()[free])) > 1e4  # centrifugal tension
+    equilibrium_state(tree, "nominal")
+    assert np.max(np.abs(tree.residual()[free])) < 1e-6
+
+
+def test_deformed_steady_state_stretch_matches_tension_integral():
+    """Static solve with velocity terms: the tip stretch of EA u'' + rho A Omega^2 (x + u) = 0, u(0) = u'(L) = 0.
+
+    Exact: u(L) = tan(kL)/k - L with k^2 = rho Omega^2 / E (the (x + u) is the spin softening; without
+    it the stretch would be 0.14 % smaller).
+    """
+    cfg, speed = table_case(5, **{"blade.tension": "exact"})
+    sys = linear_system(cfg, speed, equilibrium="deformed")
+    q = sys.meta["coordinates"]
+    axial = np.array([lab.endswith(".u") for lab in sys.dof_labels])
+    b, omega = cfg.blade, 2 * np.pi * speed
+    k = omega * np.sqrt(b.density_kg_m3 / b.youngs_modulus_pa)
+    expected = np.tan(k * b.length_m) / k - b.length_m
+    assert q[axial].sum() == pytest.approx(expected, rel=1e-4)
+    nominal = solve(linear_system(cfg, speed), 12).frequency_hz
+    deformed = solve(sys, 12).frequency_hz
+    assert np.max(np.abs(deformed / nominal - 1)) < 1e-3
+
+
+@pytest.mark.parametrize("number", [4, 5])
+def test_segment_convergence_second_order_or_better(number):
+    """Errors against 128 segments: a second-order chain has e(32) / e(64) = (16 - 1) / (4 - 1) = 5, first order 3."""
+    cfg, speed = table_case(number, **{"blade.tension": "exact"})
+    f = {n: solve(linear_system(cfg.replace(**{"blade.n_segments": n}), speed), 12).frequency_hz
+         for n in (32, 64, 128)}
+    e32 = np.abs(f[32] / f[128] - 1)
+    e64 = np.abs(f[64] / f[128] - 1)
+    assert np.all(e64 <= e32 / 4.0 + 1e-8)  # first order would give 3
+
+
+def test_fine_chain_matches_fine_fem_within_0p05_percent():
+    from h9.structure.assembly import linear_system as fem_system
+
+    cfg, speed = table_case(4, **{"blade.tension": "exact", "blade.n_elements": 64, "blade.n_segments": 256})
+    fem = solve(fem_system(cfg, speed), 14)
+    mbs = solve(linear_system(cfg, speed), 14)
+    keep = fem.frequency_hz <= 100.0
+    assert np.all(np.abs(mbs.frequency_hz[keep] / fem.frequency_hz[keep] - 1) < 5e-4)
+
+
+def test_clamp_offset_only_without_hinges():
+    hinged, _ = table_case(4)
+    clamped, _ = table_case(5)
+    assert chain.stations(hinged.blade)[0] == 0.0
+    assert chain.stations(clamped.blade)[0] == pytest.approx(chain.CLAMP_OFFSET * 8.0 / 64)
+    assert {0.25, 0.5, 0.75} <= set(np.round(chain.stations(hinged.blade), 12))
