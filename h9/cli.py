@@ -20,6 +20,10 @@ from h9.analysis import ANALYSES
 from h9.build import METHODS
 
 
+DEFAULT_MODES_LARGE = 60
+"""Modes reported by default for systems of more than 600 DOFs (the helicopter); smaller ones: all."""
+
+
 class UsageError(Exception):
     """Bad command-line input; reported as one line, exit code 2."""
 
@@ -60,7 +64,9 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
     cfg = config.load(args.model, _overrides(args.set))
-    modes = analyse(linear_system(cfg, args.speed, args.method), args.analysis, n_modes=args.n)
+    system = linear_system(cfg, args.speed, args.method)
+    n_modes = args.n if args.n is not None else (DEFAULT_MODES_LARGE if system.n_dof > 600 else None)
+    modes = analyse(system, args.analysis, n_modes=n_modes)
     records = modes.records()
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
@@ -132,7 +138,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("modes", help="eigenfrequencies, damping and labels at one rotor speed")
     _add_model_options(p)
     p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz (default 0)")
-    p.add_argument("--n", type=int, default=None, help="number of lowest modes (default: all)")
+    p.add_argument("--n", type=int, default=None, help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
     p.set_defaults(func=_cmd_modes)
 
@@ -169,6 +175,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into head & co.
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print("h9: interrupted", file=sys.stderr)
         return 130
