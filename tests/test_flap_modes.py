@@ -6,7 +6,7 @@ import pytest
 from h9 import config
 from h9.flap import Aerodynamics, solve
 from h9.flap.blade import rigid_blade
-from h9.flap.blade_modes import configured_blade, uniform_cantilever
+from h9.flap.blade_modes import configured_blade, nonrotating_basis, uniform_cantilever
 from h9.modes import solve as solve_modes
 from h9.structure.assembly import linear_system
 
@@ -110,3 +110,22 @@ def test_alpha_c_readings(form):
         assert d["CT_alpha_c"] == pytest.approx(mu**2 / 4 if form == "report" else mu / 4, rel=1e-12)
         # roll: CS = int F r dr has b1 = mu/6 (report) or mu^2/4 (uniform); CL = -b1/2
         assert d["CL_alpha_c"] == pytest.approx(-mu / 12 if form == "report" else -(mu**2) / 8, rel=1e-12)
+
+
+def test_nonrotating_modes_converge_more_slowly_fig_21():
+    """Nonrotating cantilever modes as modal functions (P = 1.15, gamma = 4): one mode is adequate up to
+    mu = 0.4, more modes converge toward the rotating-mode answer, but slower than rotating modes do."""
+    mus = np.arange(0.0, 1.61, 0.2)
+    ref = np.array([_loads(uniform_cantilever(1.15, 4), 4.0, m) for m in mus])
+    scale = np.abs(ref).max(axis=0)
+
+    def err(modes_of_j, j):  # noqa: ANN001, ANN202
+        return np.abs(np.array([_loads(modes_of_j(1.15, j), 4.0, m) for m in mus]) - ref) / scale
+
+    nonrot = {j: err(nonrotating_basis, j) for j in (1, 2, 3)}
+    assert np.all(nonrot[1][mus <= 0.4 + 1e-9] < 0.025) and nonrot[1][mus >= 0.8 - 1e-9].min() > 0.025
+    high = mus >= 0.4 - 1e-9
+    assert np.all(nonrot[3][high].max(axis=1) < nonrot[2][high].max(axis=1))
+    assert np.all(nonrot[2][high].max(axis=1) < nonrot[1][high].max(axis=1))
+    for j in (2, 3):
+        assert err(uniform_cantilever, j)[high].max() < nonrot[j][high].max()

@@ -88,15 +88,8 @@ def _flap_dofs(system: LinearSystem) -> np.ndarray:
     return np.array([lab.endswith((".w", ".ry", ".flap_hinge")) for lab in system.dof_labels])
 
 
-@lru_cache(maxsize=256)
-def uniform_cantilever(flap_frequency: float, n_modes: int = 2, n_elements: int = 32) -> FlapModes:
-    """The report's blade: uniform, clamped at r = 0, first rotating flap frequency P per rev.
-
-    Without bending stiffness a clamped FE blade stays stiffer than the string (nu_1 = 1.0028 with 32
-    elements: the root boundary layer is thinner than an element); P = 1 exactly is therefore the
-    string limit itself, the blade without bending stiffness on a root hinge at r = 1e-4
-    (nu_1 = 1.00008, shapes the odd Legendre polynomials). Values between are not reachable.
-    """
+def _stiffness_scale(flap_frequency: float, n_elements: int) -> tuple[LinearSystem, np.ndarray, np.ndarray]:
+    """System, mass and stiffness (per Omega^2) of the uniform blade whose first rotating flap frequency is P."""
     p2 = float(flap_frequency) ** 2
     hinged = flap_frequency == 1.0
     system, m, k_el, k_cf = _cantilever_matrices(n_elements, hinged)
@@ -112,15 +105,53 @@ def uniform_cantilever(flap_frequency: float, n_modes: int = 2, n_elements: int 
         while nu2(hi) < p2:
             hi *= 4.0
         a = brentq(lambda x: nu2(x) - p2, 0.0, hi, xtol=1e-14, rtol=1e-13)
-    k = a * k_el + k_cf
-    _, vec_flap = _lowest(m, k, n_modes)
+    return system, m, a * k_el + k_cf
+
+
+def _uniform_modes(vec_flap: np.ndarray, system: LinearSystem, m: np.ndarray, k: np.ndarray, source: str) -> FlapModes:
     flap = _flap_dofs(system)
-    vec = np.zeros((system.n_dof, n_modes))
+    vec = np.zeros((system.n_dof, vec_flap.shape[1]))
     vec[flap] = vec_flap
     big_m, big_k = np.zeros((system.n_dof,) * 2), np.zeros((system.n_dof,) * 2)
     big_m[np.ix_(flap, flap)], big_k[np.ix_(flap, flap)] = m, k
-    return _flap_modes(vec, big_m, big_k, system, 0.0, pitch_ratios(n_modes),
-                       f"uniform cantilever (FEM, {n_elements} elements), P = {flap_frequency:g}", False)
+    return _flap_modes(vec, big_m, big_k, system, 0.0, pitch_ratios(vec.shape[1]), source, False)
+
+
+@lru_cache(maxsize=256)
+def uniform_cantilever(flap_frequency: float, n_modes: int = 2, n_elements: int = 32) -> FlapModes:
+    """The report's blade: uniform, clamped at r = 0, first rotating flap frequency P per rev (rotating modes).
+
+    Without bending stiffness a clamped FE blade stays stiffer than the string (nu_1 = 1.0028 with 32
+    elements: the root boundary layer is thinner than an element); P = 1 exactly is therefore the
+    string limit itself, the blade without bending stiffness on a root hinge at r = 1e-4
+    (nu_1 = 1.00008, shapes the odd Legendre polynomials). Values between are not reachable.
+    """
+    system, m, k = _stiffness_scale(flap_frequency, n_elements)
+    _, vec = _lowest(m, k, n_modes)
+    return _uniform_modes(vec, system, m, k, f"uniform cantilever (FEM, {n_elements} elements), P = {flap_frequency:g}")
+
+
+def nonrotating_basis(flap_frequency: float, n_modes: int = 2, n_elements: int = 32) -> FlapModes:
+    """The uniform blade with ``n_modes`` nonrotating cantilever modes as modal functions (the report's Fig. 21).
+
+    The modes are coupled through the centrifugal stiffness; as in the report, the bending stiffness is
+    chosen so that the first eigenfrequency of this reduced model equals P.
+    """
+    if not flap_frequency > 1.0:
+        raise ValueError(f"P must exceed 1 for a nonrotating-mode basis, got {flap_frequency:g}")
+    system, m, k_el, k_cf = _cantilever_matrices(n_elements, False)
+    _, vec = _lowest(m, k_el, n_modes)
+    m_r, k_el_r, k_cf_r = (vec.T @ a @ vec for a in (m, k_el, k_cf))
+    nu2 = lambda a: sla.eigh(a * k_el_r + k_cf_r, m_r, eigvals_only=True)[0]  # noqa: E731
+    p2 = float(flap_frequency) ** 2
+    hi = 1e-3
+    while nu2(hi) < p2:
+        hi *= 4.0
+    a = brentq(lambda x: nu2(x) - p2, 0.0, hi, xtol=1e-14, rtol=1e-13) if nu2(0.0) < p2 else 0.0
+    if nu2(a) > p2 * (1 + 1e-9):
+        raise ValueError(f"P = {flap_frequency:g} is below what {n_modes} nonrotating modes can represent")
+    return _uniform_modes(vec, system, m, a * k_el + k_cf,
+                          f"uniform cantilever, {n_modes} nonrotating modes, P = {flap_frequency:g}")
 
 
 def configured_blade(cfg: config.ModelConfig, speed_hz: float, n_modes: int = 2) -> FlapModes:
