@@ -132,8 +132,6 @@ class HelicopterModel:
         self.n_blades = cfg.rotor.n_blades
         self.n = NF + self.n_blades * self.nb
         self._constant_parts()
-        bm, w = self.bm, self.omega
-        self._blade_blocks = (bm.M, 0.5 * w * bm.G, -(w**2) * bm.Kw)
 
     # ---- parts that do not depend on time ---------------------------------------------------------
 
@@ -193,12 +191,27 @@ class HelicopterModel:
 
     # ---- time-dependent kinetic forms -------------------------------------------------------------
 
-    def kinetic_forms(self, t: float, psi1: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """M(t), C(t), E(t) of T = 1/2 z'Mz' + z'Cz + 1/2 zEz with blade 1 at psi1 + Omega t."""
-        w, bm, fl = self.omega, self.bm, self.fields
+    def _constant_kinetic_forms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The time-invariant parts of M, C, E: the fuselage and the blade-blade blocks."""
         M = self.M0.copy()
         C = np.zeros_like(M)
         E = np.zeros_like(M)
+        Mbb, Cbb, Ebb = self.bm.M, 0.5 * self.omega * self.bm.G, -(self.omega**2) * self.bm.Kw
+        for k in range(self.n_blades):
+            b = self._blade_slice(k)
+            M[b, b], C[b, b], E[b, b] = Mbb, Cbb, Ebb
+        return M, C, E
+
+    def coupling_forms(self, t: float, psi1: float) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Time-dependent rows and columns of M, C, E (blade 1 at psi1 + Omega t).
+
+        For each form X the pair (X[f, :], X[b, f]) with f the 12 fixed-frame DOFs and b all blade DOFs;
+        the rest of X is constant (``_constant_kinetic_forms``).
+        """
+        w, bm, fl = self.omega, self.bm, self.fields
+        n, nbt = self.n, self.n - NF
+        Mr, Cr, Er = (np.zeros((NF, n)) for _ in range(3))
+        Mc, Cc, Ec = (np.zeros((nbt, NF)) for _ in range(3))
         Mf, Mt = bm.full_M, bm.full_Mt
         C0 = 0.5 * w * bm.full_G
         E0 = -(w**2) * bm.full_Kw
@@ -209,61 +222,73 @@ class HelicopterModel:
         Sb = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
         De = np.diag([1.0, 0.0, 1.0])
         wz = w * skew(np.array([0.0, 0.0, 1.0]))
-        n_blades = self.n_blades
-        # constant blade blocks (the fixed-hub blade): T^T M T, T^T C0 T, T^T E0 T
-        Mbb, Cbb, Ebb = self._blade_blocks
         TMf, TC0, TC0t, TE0 = T.T @ Mf, T.T @ C0, T.T @ C0.T, T.T @ E0
+        C0T, E0T = C0 @ T, E0 @ T
         lin_Mt_T = fl.linear.T @ Mt @ T  # 3 x nb: sum m x e_j . u
-        for k in range(n_blades):
-            psi = psi1 + w * t + 2.0 * math.pi * k / n_blades
+        for k in range(self.n_blades):
+            psi = psi1 + w * t + 2.0 * math.pi * k / self.n_blades
             Rt = _rz(psi).T
             Rt_dot = -wz @ Rt
             # first order: blade displacement u = P q_f + T q_b, with P the rigid field of the hub motion
             P = fl.translation @ Rt @ self.A_d + fl.rotation @ Rt @ self.A_t
             Pd = fl.translation @ Rt_dot @ self.A_d + fl.rotation @ Rt_dot @ self.A_t
             b = self._blade_slice(k)
+            bc = slice(b.start - NF, b.stop - NF)
             MP, MPd, C0P, E0P = Mf @ P, Mf @ Pd, C0 @ P, E0 @ P
-            M[f, f] += P.T @ MP
-            M[f, b] += MP.T @ T
-            M[b, f] += TMf @ P
-            M[b, b] += Mbb
+            # M = Q^T M Q with Q = [P, T]
+            Mr[:, f] += P.T @ MP
+            Mr[:, b] += MP.T @ T
+            Mc[bc] += TMf @ P
             # C = Q^T M Q' + Q^T C0 Q  (Q' has only the fixed columns Pd)
-            C[f, f] += P.T @ MPd + P.T @ C0P
-            C[b, f] += TMf @ Pd + TC0 @ P
-            C[f, b] += P.T @ C0 @ T
-            C[b, b] += Cbb
+            Cr[:, f] += P.T @ MPd + P.T @ C0P
+            Cr[:, b] += P.T @ C0T
+            Cc[bc] += TMf @ Pd + TC0 @ P
             # E = Q'^T M Q' + Q'^T C0 Q + Q^T C0^T Q' + Q^T E0 Q
-            E[f, f] += Pd.T @ MPd + Pd.T @ C0P + P.T @ (C0.T @ Pd) + P.T @ E0P
-            E[f, b] += Pd.T @ C0 @ T + (TE0 @ P).T
-            E[b, f] += TC0t @ Pd + TE0 @ P
-            E[b, b] += Ebb
+            Er[:, f] += Pd.T @ MPd + Pd.T @ C0P + P.T @ (C0.T @ Pd) + P.T @ E0P
+            Er[:, b] += Pd.T @ C0T + P.T @ E0T
+            Ec[bc] += TC0t @ Pd + TE0 @ P
             # second order, translational mass: eta = Rt A_t q_f (hub rotation in blade axes)
             Et = Rt @ self.A_t  # 3 x 12
             # (a) m v0.(eta' x u) and (d) m v0.(eta x u'), v0 = Omega x e_y
             Cfb = w * Et.T @ La.T @ lin_Mt_T
-            C[f, b] += Cfb
-            C[b, f] += Cfb.T
+            Cr[:, b] += Cfb
+            Cc[bc] += Cfb.T
             # (c) m v0.(eta x (Omega e_z x u)) = -Omega^2 sum m x u_y eta_z
             Efb = w**2 * Et.T @ Lc.T @ lin_Mt_T
-            E[f, b] += Efb
-            E[b, f] += Efb.T
+            Er[:, b] += Efb
+            Ec[bc] += Efb.T
             # (b) 1/2 Omega I2 (eta'_x eta_y + eta'_y eta_x) and (e) -1/2 Omega^2 I2 (eta_x^2 + eta_z^2)
-            C[f, f] += 0.5 * w * fl.second_moment_kg_m2 * Et.T @ Sb @ Et
-            E[f, f] += -(w**2) * fl.second_moment_kg_m2 * Et.T @ De @ Et
-        return M, C, E
+            Cr[:, f] += 0.5 * w * fl.second_moment_kg_m2 * Et.T @ Sb @ Et
+            Er[:, f] += -(w**2) * fl.second_moment_kg_m2 * Et.T @ De @ Et
+        return [(Mr, Mc), (Cr, Cc), (Er, Ec)]
 
     def system(self, psi1: float | None = None) -> LinearSystem:
         """Frozen linearization with blade 1 at azimuth ``psi1`` (rad; default rotor.azimuth_deg)."""
         if psi1 is None:
             psi1 = math.radians(self.cfg.rotor.azimuth_deg)
-        M, C, E = self.kinetic_forms(0.0, psi1)
+
+        def full(const: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+            out = const.copy()
+            out[:NF] += rows
+            out[NF:, :NF] += cols
+            return out
+
+        M0, C0, E0 = self._constant_kinetic_forms()
+        (Mr, Mc), (Cr, Cc), (Er, Ec) = self.coupling_forms(0.0, psi1)
+        M, C, E = full(M0, Mr, Mc), full(C0, Cr, Cc), full(E0, Er, Ec)
+        zero = np.zeros_like(M0)
         if self.omega > 0:
             h = 1e-3 / self.omega
-            forms = [self.kinetic_forms(s * h, psi1) for s in (-2, -1, 1, 2)]
-            Md = (forms[0][0] - 8 * forms[1][0] + 8 * forms[2][0] - forms[3][0]) / (12 * h)
-            Cd = (forms[0][1] - 8 * forms[1][1] + 8 * forms[2][1] - forms[3][1]) / (12 * h)
+            forms = [self.coupling_forms(s * h, psi1) for s in (-2, -1, 1, 2)]
+
+            def rate(i: int, part: int) -> np.ndarray:  # 4th-order central difference in time
+                a, b, c, d = (fm[i][part] for fm in forms)
+                return (a - 8 * b + 8 * c - d) / (12 * h)
+
+            Md = full(zero, rate(0, 0), rate(0, 1))
+            Cd = full(zero, rate(1, 0), rate(1, 1))
         else:
-            Md = Cd = np.zeros_like(M)
+            Md = Cd = zero
         D = Md + C - C.T + self.G_tail
         K = Cd - E + self.KV
         M = 0.5 * (M + M.T)
