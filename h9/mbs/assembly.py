@@ -71,8 +71,9 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
         raise ValueError(f"the Exudyn side has no model of kind {cfg.kind!r}")
     tree = build(joints)
     q = equilibrium_state(tree, equilibrium)
-    M, D, K = linearize(tree, q)
     free = [i for i, j in enumerate(joints) if not j.driven]
+    residual = float(np.max(np.abs(tree.residual(q)[free])))
+    M, D, K = linearize(tree, q)
     K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
     sel = [joints[i] for i in free]
     return LinearSystem(
@@ -87,5 +88,5 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
         omega_rad_s=omega,
         blade_azimuths_rad=blade_azimuths(cfg),
         meta={"method": "mbs", "equilibrium": equilibrium, "tension": cfg.blade.tension,
-              "n_segments": cfg.blade.n_segments, "coordinates": q[free]},
+              "n_segments": cfg.blade.n_segments, "coordinates": q[free], "equilibrium_residual": residual},
     )

@@ -96,7 +96,7 @@ def simulation_settings(step_factor: float = 1.0) -> exu.SimulationSettings:
     nd.relativeEpsilon = RELATIVE_EPSILON * step_factor
     nd.minimumCoordinateSize = MINIMUM_COORDINATE
     s.staticSolver.verboseMode = 0
-    s.solutionSettings.writeSolutionToFile = False
+    s.solution.file.write = False
     return s
 
 
