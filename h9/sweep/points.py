@@ -126,9 +126,14 @@ class SpeedPolynomial:
         omegas = 2 * np.pi * np.array(speeds)
         vander_inv = np.linalg.inv(np.vander(omegas, 3, increasing=True))
         coeffs = {}
+        top = omegas[-1]
         for name in ("M", "D", "K"):
             stack = np.stack([getattr(s, name) for s in systems])
-            coeffs[name] = np.tensordot(vander_inv, stack, axes=1)
+            c = np.tensordot(vander_inv, stack, axes=1)
+            scale = max(float(np.max(np.abs(c[k]))) * top**k for k in range(3))
+            for k in (1, 2):  # round-off of the fit, not physics: below the matrices' own precision
+                c[k][np.abs(c[k]) * top**k < 64 * np.finfo(float).eps * scale] = 0.0
+            coeffs[name] = c
         poly = cls(systems[-1], coeffs)
         check = builder(cfg, CHECK_FRACTION * top_speed_hz)
         return poly if poly.error(check) <= SHORTCUT_RTOL else None
