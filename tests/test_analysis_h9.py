@@ -18,29 +18,25 @@ from h9.modes import _one_per_pair
 SPEED_HZ = 6.0
 
 
-def _h9() -> LinearSystem:
+def _h9(method: str) -> LinearSystem:
     cfg = config.load(Path(__file__).resolve().parents[1] / "models" / "h9.toml")
-    for method in ("fem", "mbs"):
-        try:
-            return linear_system(cfg, SPEED_HZ, method)
-        except (ImportError, NotImplementedError):
-            continue
-    raise RuntimeError("neither model side builds the H9")
+    return linear_system(cfg, SPEED_HZ, method)
 
 
-@pytest.fixture(scope="module")
-def h9() -> LinearSystem:
-    return _h9()
+@pytest.fixture(scope="module", params=["fem", "mbs"])
+def h9(request: pytest.FixtureRequest) -> LinearSystem:
+    return _h9(request.param)
 
 
-def test_mbc_equals_floquet_on_the_reduced_h9(h9: LinearSystem) -> None:
-    """Issue 4: on the H9 (blades reduced to 6 hub-fixed complex modes each, the same periodic system
-    for both) every Floquet exponent, resolved into the fixed frame, equals an MBC eigenvalue to 1e-6
-    relative (measured: 3.4e-7 on the Exudyn H9, limited by its finite-difference noise); the one
-    exception allowed is a rigid-body mode below 0.1 rad/s, held to 1e-7 rad/s absolute."""
-    red = reduce(h9, 6)
+def test_mbc_equals_floquet_on_the_reduced_h9() -> None:
+    """Issue 4: on the FEM H9 (blades reduced to 6 hub-fixed complex modes each, the same periodic
+    system for both analyses) every Floquet exponent, resolved into the fixed frame, equals an MBC
+    eigenvalue to 1e-6 relative (measured with 1024 steps: 6e-9; with 512: 4e-7); a rigid-body mode
+    below 0.1 rad/s is held to 1e-7 rad/s absolute instead. (Exudyn H9, 512 steps: 3.4e-7, measured
+    once; left out here for the test budget.)"""
+    red = reduce(_h9("fem"), 6)
     periodic = PeriodicSystem.from_system(red)
-    lam, _ = _one_per_pair(*floquet.exponents(red, floquet.monodromy(periodic, n_steps=512), "fixed"))
+    lam, _ = _one_per_pair(*floquet.exponents(red, floquet.monodromy(periodic, n_steps=1024), "fixed"))
     ref = np.linalg.eigvals(mbc.mbc_system(red).state_matrix())
     ref = ref[ref.imag >= -1e-9]
     assert len(lam) == len(ref) == red.n_dof
