@@ -128,6 +128,62 @@ def _cmd_flap(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------------------
+# h9 campbell, h9 mode-shape
+# --------------------------------------------------------------------------------------------------
+
+
+def _cmd_campbell(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from h9 import sweep
+
+    if args.jobs < 1 or (args.n is not None and args.n < 1):
+        raise UsageError("--jobs and --n must be positive integers")
+    study = sweep.study_or_none(args.model)
+    if study is not None:
+        cfg, speeds, cases = config.load(study.model), study.speeds_hz, study.cases
+        opts = {"method": args.method, "analysis": args.analysis, **study.options}
+    else:
+        if args.speeds is None:
+            raise UsageError("--speeds START:STOP:STEP is required (or give a study file)")
+        cfg, speeds = config.load(args.model), sweep.parse_speeds(args.speeds)
+        cases, opts = sweep.grid(sweep.parse_sets(args.set or [])), {"method": args.method, "analysis": args.analysis}
+        for case in cases:  # validate every combination before the sweep starts
+            cfg.replace(**case.overrides)
+    n_modes = args.n or opts.pop("n_modes", None) or (60 if cfg.kind == "helicopter" else 30)
+    opts.pop("n_modes", None)
+    out = Path(args.out)
+    fan = sweep.campbell(cfg, speeds, cases, n_modes=n_modes, jobs=args.jobs, scheduler=args.scheduler,
+                         cache_dir=None if args.no_cache else out / ".cache", follow=args.follow,
+                         progress=not args.quiet, **opts)
+    paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
+    p = fan.meta["points"]
+    print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
+          f"cache, {p['refinement']} refinement points, {sum(fan.meta['flagged'].values())} flagged steps, "
+          f"{fan.meta['seconds']:.1f} s", file=sys.stderr)
+    for path in paths:
+        print(path)
+    return 0
+
+
+def _cmd_mode_shape(args: argparse.Namespace) -> int:
+    from h9.analysis import analyse
+    from h9.build import linear_system
+    from h9.plots import mode_shape_files
+
+    if args.speed < 0 or args.mode < 1 or args.frames < 2:
+        raise UsageError("--speed must be >= 0 Hz, --mode a positive integer and --frames at least 2")
+    cfg = config.load(args.model, _overrides(args.set))
+    system = linear_system(cfg, args.speed, args.method)
+    modes = analyse(system, args.analysis, n_modes=args.mode + 4 if system.n_dof > 600 else None)
+    if args.mode > len(modes):
+        raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
+    for path in mode_shape_files(cfg, system, modes, args.mode - 1, args.out, frames=args.frames):
+        print(path)
+    return 0
+
+
+# --------------------------------------------------------------------------------------------------
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -150,6 +206,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--analysis", choices=ANALYSES, default="frozen")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown")
     p.set_defaults(func=_cmd_compare)
+
+    p = sub.add_parser("campbell", help="Campbell and damping fans over rotor speed (and parameter cases)")
+    _add_model_options(p)
+    p.add_argument("--speeds", help="rotor speeds in Hz: START:STOP:STEP (STOP included) or a comma list")
+    p.add_argument("--n", type=int, default=None, help="modes tracked (default 30; 60 for the helicopter)")
+    p.add_argument("--jobs", type=int, default=1, help="local worker processes")
+    p.add_argument("--scheduler", default=None, help="dask.distributed scheduler ADDRESS (instead of --jobs)")
+    p.add_argument("--out", default="campbell", help="output directory (campbell.csv, campbell.json, PNGs)")
+    p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.cache")
+    p.add_argument("--follow", choices=("shape", "label"), default="shape",
+                   help="a track is a continuous branch (shape, default) or one label (label)")
+    p.add_argument("--operating-speed", type=float, default=6.0, help="rotor speed marked in the fans (Hz)")
+    p.add_argument("--fmax", type=float, default=None, help="upper frequency limit of the fans (Hz)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_campbell)
+
+    p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
+    _add_model_options(p)
+    p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz")
+    p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
+    p.add_argument("--out", default="mode_shape", help="output directory")
+    p.add_argument("--frames", type=int, default=24, help="frames of the animation")
+    p.set_defaults(func=_cmd_mode_shape)
 
     p = sub.add_parser("flap", help="flap-response derivatives (NASA TN D-7856 harmonic balance)")
     p.add_argument("--P", required=True, help="flap frequencies per rev: LIST (a,b,c or START:STOP:STEP), inf allowed")

@@ -7,9 +7,9 @@ speed: build, analyse, classify; the exact quadratic-in-speed shortcut), :mod:`~
 refinement, and its campbell.csv / campbell.json output).
 """
 
-from h9.sweep.cases import Case, grid, load_study, parse_sets, parse_speeds, parse_values
-from h9.sweep.fan import CaseFan, Fan, campbell, write
+from h9.sweep.cases import Case, grid, load_study, parse_sets, parse_speeds, parse_values, study_or_none
+from h9.sweep.fan import CaseFan, Fan, campbell, write, write_pngs
 from h9.sweep.tracking import Tracks, track
 
 __all__ = ["Case", "CaseFan", "Fan", "Tracks", "campbell", "grid", "load_study", "parse_sets", "parse_speeds",
-           "parse_values", "track", "write"]
+           "parse_values", "study_or_none", "track", "write", "write_pngs"]

@@ -137,3 +137,13 @@ def load_study(path: str | Path) -> Study:
         cases += grid({k: (v if isinstance(v, list) else [v]) for k, v in data["grid"].items()})
     options = {k: data[k] for k in STUDY_OPTIONS if k in data}
     return Study((path.parent / data["model"]).resolve(), speeds_hz, cases or [Case("base")], options)
+
+
+def study_or_none(path: str | Path) -> Study | None:
+    """The study in ``path`` if it is a study file (top-level ``model`` and ``speeds``), else None."""
+    try:
+        data = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return None
+    return load_study(path) if "speeds" in data and isinstance(data.get("model"), str) else None
+

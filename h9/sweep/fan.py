@@ -223,3 +223,20 @@ def write(fan: Fan, out_dir: str | Path) -> tuple[Path, Path]:
                 w.writerow({k: (f"{v:.15g}" if isinstance(v, float) else v) for k, v in row.items()})
     json_path.write_text(json.dumps(fan.meta, indent=2, default=str) + "\n")
     return csv_path, json_path
+
+
+def write_pngs(fan: Fan, out_dir: str | Path, operating_hz: float | None = None,
+               fmax: float | None = None) -> list[Path]:
+    """Frequency and damping fan PNGs of every case (``fan_frequency.png`` ... for a single case)."""
+    from h9 import plots
+
+    paths = []
+    for k, cf in enumerate(fan.cases):
+        stem = "fan" if len(fan.cases) == 1 else f"fan_{k + 1}"
+        title = f"{cf.cfg.name} ({fan.meta['method']}, {fan.meta['analysis']})" + (
+            "" if cf.case.name == "base" else f": {cf.case.name}")
+        paths += plots.fan_pngs(cf.speeds_hz, cf.values("frequency_hz"), cf.values("damping_ratio"), cf.names(),
+                                out_dir, title=title, n_blades=cf.cfg.rotor.n_blades, operating_hz=operating_hz,
+                                fmax=fmax, stem=stem, families=cf.families())
+    return paths
+
