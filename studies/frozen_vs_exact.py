@@ -5,7 +5,9 @@ rotor-fuselage system is the multiblade (MBC) one (Floquet agrees: tests/test_an
 suspension factors f_s = 1, 10, 100 this scans the rotor speed, finds the unstable bands of each
 analysis (edges refined to 0.005 Hz), and lists where they disagree.
 
-Writes results/stability/frozen_vs_exact.md, .csv (one row per speed, factor and analysis) and .png.
+Writes results/stability/frozen_vs_exact.md, .csv (one row per speed, factor and analysis) and .png;
+with ``--floquet-cost`` instead results/stability/floquet_cost.md (Floquet's cost and accuracy on the
+H9 against MBC, and where it stops being practical).
 Runs on the FEM H9 if it exists, else on the Exudyn H9 (``--method`` forces one).
 
 Run: .venv/bin/python studies/frozen_vs_exact.py [--method fem|mbs] [--step 0.25] [--n 80]
@@ -105,6 +107,50 @@ def study(build: Callable[[float], LinearSystem], speeds: np.ndarray, n_modes: i
     return rows, bands
 
 
+def floquet_cost(method: str) -> str:
+    """Where Floquet stops being practical: cost and accuracy on the H9 at 6 Hz against MBC.
+
+    Blade-mode reductions of increasing size (the same periodic system for both analyses), and one
+    Magnus step of the unreduced H9 to extrapolate its cost.
+    """
+    from h9.analysis import floquet
+    from h9.analysis.periodic import PeriodicSystem
+    from h9.analysis.reduction import reduce
+    from h9.modes import _one_per_pair
+
+    cfg = config.load(ROOT / "models" / "h9.toml")
+    full = linear_system(cfg, 6.0, method)
+    lines = ["# Floquet on the H9: cost and accuracy", "",
+             f"{method.upper()} H9 at 6 Hz, blades reduced to r hub-fixed complex modes each "
+             "(h9.analysis.reduction), sixth-order Magnus over one revolution; error = largest relative "
+             "difference of a Floquet exponent (fixed frame) from the MBC eigenvalue of the same reduced "
+             "system, modes above 0.1 rad/s. Single-threaded BLAS on a shared 2-core machine.", "",
+             "| r | DOFs | states | steps | fit (s) | monodromy (s) | s/step | max rel. error |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r, steps in ((4, 512), (6, 512), (6, 1024), (10, 1024)):
+        red = reduce(full, r)
+        t0 = time.perf_counter()
+        periodic = PeriodicSystem.from_system(red)
+        t1 = time.perf_counter()
+        mono = floquet.monodromy(periodic, n_steps=steps)
+        t2 = time.perf_counter()
+        lam, _ = _one_per_pair(*floquet.exponents(red, mono, "fixed"))
+        ref = np.linalg.eigvals(mbc.mbc_system(red).state_matrix())
+        err = max(float(np.min(np.abs(ref - x)) / abs(x)) for x in lam if abs(x) > 0.1)
+        lines.append(f"| {r} | {red.n_dof} | {2 * red.n_dof} | {steps} | {t1 - t0:.1f} | {t2 - t1:.1f} | "
+                     f"{(t2 - t1) / steps:.4f} | {err:.1e} |")
+        print(lines[-1], flush=True)
+    A = full.state_matrix()
+    t0 = time.perf_counter()
+    floquet.magnus6_step(A, A, A, 1e-4)
+    step = time.perf_counter() - t0
+    lines += ["", f"Unreduced ({full.n_dof} DOFs, {2 * full.n_dof} states): one Magnus step takes {step:.1f} s, "
+              f"so 1024 steps would take about {1024 * step / 60:.0f} min: impractical; MBC on the full system "
+              "takes seconds. Floquet is practical up to a few hundred states (a reduced H9, dissimilar or "
+              "two-bladed rotors of that size); the cost grows as states^3.", ""]
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--method", choices=("fem", "mbs"))
@@ -112,9 +158,14 @@ def main() -> None:
     parser.add_argument("--stop", type=float, default=8.0)
     parser.add_argument("--step", type=float, default=0.25)
     parser.add_argument("--n", type=int, default=80, help="lowest modes considered per analysis")
+    parser.add_argument("--floquet-cost", action="store_true", help="only write floquet_cost.md")
     args = parser.parse_args()
     base = config.load(ROOT / "models" / "h9.toml")
     method = args.method or available_method(base)
+    if args.floquet_cost:
+        OUT.mkdir(parents=True, exist_ok=True)
+        (OUT / "floquet_cost.md").write_text(floquet_cost(method))
+        return
     speeds = np.arange(args.start, args.stop + 0.5 * args.step, args.step)
     OUT.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
