@@ -80,16 +80,18 @@ def _rotating_hub_system(sys: LinearSystem) -> LinearSystem:
                              T.T @ (K @ T + w * D @ T1 + w**2 * M @ T2))
 
 
-@pytest.mark.parametrize("blades", [
-    [BLADE] * 2,
-    [BLADE, replace(BLADE, lag_damping_nms_rad=1000.0, lag_stiffness_nm_rad=3e4)],
-    [BLADE] * 4 + [replace(BLADE, lag_damping_nms_rad=500.0)],
-], ids=["two-blade", "two-dissimilar", "five-one-damper-off"])
-def test_floquet_on_systems_mbc_cannot_handle(blades: list) -> None:
-    """Two-bladed and dissimilar rotors (MBC inapplicable) on an isotropic support: in fully rotating
-    coordinates they are time-invariant, so the Floquet multipliers must be e^{lambda T} of that system."""
+@pytest.mark.parametrize("blades, azimuths", [
+    ([BLADE] * 2, None),
+    ([BLADE, replace(BLADE, lag_damping_nms_rad=1000.0, lag_stiffness_nm_rad=3e4)], None),
+    ([BLADE] * 4 + [replace(BLADE, lag_damping_nms_rad=500.0)], None),
+    ([BLADE] * 3, [0.2, 1.9, 4.4]),
+], ids=["two-blade", "two-dissimilar", "five-one-damper-off", "three-unequally-spaced"])
+def test_floquet_on_systems_mbc_cannot_handle(blades: list, azimuths: list | None) -> None:
+    """Two-bladed, dissimilar and unequally spaced rotors (MBC inapplicable) on an isotropic support: in
+    fully rotating coordinates they are time-invariant, so the Floquet multipliers must be e^{lambda T}
+    of that system."""
     omega = 27.0
-    sys = rotor(blades, ISOTROPIC, omega)
+    sys = rotor(blades, ISOTROPIC, omega) if azimuths is None else coleman_system(blades, ISOTROPIC, omega, azimuths)
     exact = np.exp(np.linalg.eigvals(_rotating_hub_system(sys).state_matrix()) * 2 * math.pi / omega)
     assert_same_set(multipliers(sys), exact, 1e-8)
     modes = analyse(sys, "floquet")
@@ -132,6 +134,8 @@ def test_floquet_refuses_what_it_cannot_do() -> None:
     sys = rotor([BLADE] * 5, ANISOTROPIC, 25.0)
     with pytest.raises(ValueError, match="at_azimuth"):
         analyse(replace(sys, at_azimuth=None), "floquet")
+    with pytest.raises(ValueError, match="impractical"):
+        analyse(rotor([BLADE] * (floquet.MAX_STATES // 2), ANISOTROPIC, 25.0), "floquet")
     with pytest.raises(ValueError, match="speed > 0"):
         analyse(rotor([BLADE] * 5, ANISOTROPIC, 0.0), "floquet")
 

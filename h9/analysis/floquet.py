@@ -10,11 +10,14 @@ kinetic energy decides, lambda + i h Omega. The coordinates in which that is jud
 * ``fixed``: multiblade coordinates z = T(psi)^-1 q (any N >= 3 equally spaced blades, identical or
   not), so modes come out at fixed-frame frequencies, as MBC gives them;
 * ``rotating``: the model's own mixed coordinates (blade DOFs relative to the rotating hub, fixed-frame
-  DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 blades always use these.
+  DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 or unequally spaced blades
+  always use these.
 
 Cost: one step costs three evaluations of A and an exponential of the 2n x 2n state matrix, and some
-hundred steps are needed per revolution. That is about a second for n ~ 100 DOFs and grows as n^3:
-for a full H9 (~1000 DOFs, 2000 states) it is tens of minutes, so reduce it first (:func:`reduce`).
+hundred to a thousand steps are needed per revolution (more with stiff modes). Measured on the H9
+(results/stability/floquet_cost.md): ~0.02 s per step at 150 states, growing as states^3, so a full
+H9 (2000 states) would take hours. :func:`analyse` refuses systems above MAX_STATES; reduce them
+first with :func:`h9.analysis.reduction.reduce`.
 """
 
 from __future__ import annotations
@@ -32,6 +35,9 @@ from h9.linear import LinearSystem
 from h9.modes import Modes, _normalise, _one_per_pair, family_energy, label_modes
 
 Frame = Literal["fixed", "rotating"]
+
+MAX_STATES = 600
+"""Largest first-order system :func:`analyse` integrates (minutes per revolution beyond this)."""
 
 _GAUSS = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
 
@@ -93,7 +99,7 @@ def monodromy(periodic: PeriodicSystem, n_steps: int | None = None, n_samples: i
 
 def _coordinates(system: LinearSystem, frame: Frame, psi: np.ndarray) -> list[np.ndarray] | None:
     """Per sample time, the inverse multiblade transform (fixed frame), or None (mixed coordinates)."""
-    if frame == "rotating" or system.n_blades < 3:
+    if frame == "rotating" or mbc.unsuitable(system):
         return None
     out = []
     for p in psi:
@@ -168,6 +174,9 @@ def analyse(system: LinearSystem, n_modes: int | None = None, frame: Frame = "fi
 
     Shapes are the displacement part of the Floquet eigenvector at t = 0 in the model's coordinates.
     """
+    if 2 * system.n_dof > MAX_STATES:
+        raise ValueError(f"Floquet on {2 * system.n_dof} states is impractical (limit {MAX_STATES}); use mbc, or "
+                         "reduce the blades to a few modes first (h9.analysis.reduction.reduce)")
     periodic = PeriodicSystem.from_system(system)
     mono = monodromy(periodic, n_steps)
     lam, vec = exponents(system, mono, frame)

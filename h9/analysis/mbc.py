@@ -58,26 +58,30 @@ def coleman_columns(azimuths_rad: np.ndarray, derivative: int = 0) -> np.ndarray
     return np.column_stack(cols)
 
 
-def _check_rotor(system: LinearSystem) -> None:
+def unsuitable(system: LinearSystem) -> str | None:
+    """Why the multiblade transform cannot be built for ``system`` (None: it can)."""
     n = system.n_blades
     if n < 3:
-        raise ValueError(f"the multiblade transform needs >= 3 blades, this system has {n}; use floquet "
-                         "(or frozen, exact for blades on a fixed hub)")
+        return (f"the multiblade transform needs >= 3 blades, this system has {n}; use floquet "
+                "(or frozen, exact for blades on a fixed hub)")
     psi = np.asarray(system.blade_azimuths_rad)
     gap = np.angle(np.exp(1j * (psi - psi[0] - 2.0 * np.pi * np.arange(n) / n)))
     if np.max(np.abs(gap)) > 1e-9:
-        raise ValueError("the multiblade transform needs equally spaced blades (azimuth 2 pi k / N apart)")
+        return "the multiblade transform needs equally spaced blades (azimuth 2 pi k / N apart)"
     bi = np.asarray(system.blade_index)
     bd = np.asarray(system.blade_dof)
     ref = sorted(bd[bi == 0])
     for k in range(1, n):
         if sorted(bd[bi == k]) != ref:
-            raise ValueError(f"blade {k + 1} does not have the same blade DOFs as blade 1")
+            return f"blade {k + 1} does not have the same blade DOFs as blade 1"
+    return None
 
 
 def transform(system: LinearSystem, derivative: int = 0) -> sp.csr_matrix:
     """The sparse n_dof x n_dof matrix d^j T / dpsi^j (q = T z) at the system's azimuths."""
-    _check_rotor(system)
+    reason = unsuitable(system)
+    if reason:
+        raise ValueError(reason)
     n = system.n_dof
     bi = np.asarray(system.blade_index)
     bd = np.asarray(system.blade_dof)
