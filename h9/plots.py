@@ -149,3 +149,76 @@ def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarra
     family_legend(ax, names)
     paths.append(save(fig, Path(out_dir) / f"{stem}_damping.png"))
     return paths
+
+
+# --------------------------------------------------------------------------------------------------
+# Mode shapes
+# --------------------------------------------------------------------------------------------------
+
+
+def _draw_meshes(ax: plt.Axes, meshes: list) -> None:
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    for m in meshes:
+        colours = np.asarray(m.visual.face_colors, float) / 255.0
+        ax.add_collection3d(Poly3DCollection(m.triangles, facecolors=colours, edgecolors="none"))
+
+
+def _frame(ax: plt.Axes, cfg, system, shape, phase: float, scale: float, title: str, box: np.ndarray) -> None:
+    from h9 import geometry
+
+    ax.cla()
+    _draw_meshes(ax, geometry.meshes(cfg, geometry.deformed(system, shape, 0.0, 0.0), ghost=True))
+    _draw_meshes(ax, geometry.meshes(cfg, geometry.deformed(system, shape, phase, scale)))
+    lo, hi = box
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(hi - lo)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.view_init(elev=25, azim=-60)
+    ax.set_title(title, fontsize=9)
+
+
+def mode_shape_files(cfg, system, modes, k: int, out_dir: str | Path, frames: int = 24) -> list[Path]:
+    """``mode_K.png`` (deformed over the grey undeformed state), ``mode_K.gif`` (one vibration cycle)
+    and ``mode_K.glb`` (deformed and undeformed meshes for 3D viewers) of mode ``k`` (0-based).
+
+    The largest translation is drawn as 8% of the blade length: only the shape is meaningful.
+    """
+    from matplotlib.animation import PillowWriter
+
+    from h9 import geometry
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    shape = modes.shapes[:, k]
+    length = cfg.blade.length_m if cfg.blade is not None else 8.0
+    scale = geometry.displacement_scale(system, shape, 0.08 * length)
+    title = (f"{cfg.name}: mode {k + 1} ({modes.labels[k]}), f = {modes.frequency_hz[k]:.4f} Hz, "
+             f"ζ = {modes.damping_ratio[k]:.4f}, n = {system.speed_hz:g} Hz")
+    rest = geometry.deformed(system, shape, 0.0, 0.0)
+    pts = np.vstack([m.vertices for m in geometry.meshes(cfg, rest)])
+    pad = 0.12 * length
+    box = np.array([pts.min(axis=0) - pad, pts.max(axis=0) + pad])
+    stem = out / f"mode_{k + 1}"
+    fig = plt.figure(figsize=(8, 6))
+    ax = fig.add_subplot(projection="3d")
+    _frame(ax, cfg, system, shape, 0.0, scale, title, box)
+    paths = [save(fig, stem.with_suffix(".png"))]
+    fig = plt.figure(figsize=(6, 4.5))
+    ax = fig.add_subplot(projection="3d")
+    writer = PillowWriter(fps=12)
+    with writer.saving(fig, str(stem.with_suffix(".gif")), dpi=80):
+        for phase in np.linspace(0.0, 2 * np.pi, frames, endpoint=False):
+            _frame(ax, cfg, system, shape, phase, scale, title, box)
+            writer.grab_frame()
+    plt.close(fig)
+    paths.append(stem.with_suffix(".gif"))
+    sc = geometry.scene(cfg, geometry.deformed(system, shape, 0.0, scale), rest)
+    sc.export(str(stem.with_suffix(".glb")))
+    paths.append(stem.with_suffix(".glb"))
+    return paths
+

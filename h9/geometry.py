@@ -1,0 +1,126 @@
+"""Trimesh geometry of the (deformed) helicopter or blade for mode-shape pictures and GLB export.
+
+A mode shape is drawn from the finite-element node displacements ``b{k}.n{i}.{u,v,w}`` (hub frame:
+x radial, y in-plane, z along the rotor axis) turned to each blade's azimuth, plus, for the
+helicopter, the fuselage rigid-body DOFs ``fus.x|y|z|rx|ry|rz`` (translation of the fuselage reference
+point at the main-rotor hub and small rotations, rad) and the suspension DOFs ``susp.u|v|w|alpha|beta``
+(translation and tilt of the shaft's lower end, 2 m below the hub, relative to the fuselage); the
+blades are drawn translated with the hub, not tilted. Units m. The fuselage is a stylised ellipsoid with a
+tail boom; only its rigid motion is meaningful.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+from h9.config import ModelConfig
+from h9.linear import LinearSystem
+
+NODE = re.compile(r"^b(\d+)\.n(\d+)\.([uvw])$")
+COLOURS = {"blade": (40, 90, 200, 255), "hub": (60, 60, 60, 255), "shaft": (110, 110, 110, 255),
+           "fuselage": (200, 200, 190, 255), "ghost": (150, 150, 150, 70)}
+
+
+@dataclass(frozen=True)
+class Shape:
+    """Node positions (m) of one deformed state: blade polylines, hub point, fuselage rigid motion."""
+
+    blades: list[np.ndarray]
+    hub: np.ndarray
+    fuselage_translation: np.ndarray
+    fuselage_rotation: np.ndarray
+
+
+def _rz(psi: float) -> np.ndarray:
+    c, s = np.cos(psi), np.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _dof(system: LinearSystem, x: np.ndarray, label: str) -> float:
+    return float(x[system.dof_labels.index(label)]) if label in system.dof_labels else 0.0
+
+
+def displacement_scale(system: LinearSystem, shape: np.ndarray, size_m: float) -> float:
+    """Factor that makes the largest translational node displacement ``size_m``."""
+    idx = [i for i, lab in enumerate(system.dof_labels) if NODE.match(lab) or lab in
+           ("fus.x", "fus.y", "fus.z", "susp.u", "susp.v", "susp.w")]
+    peak = float(np.max(np.abs(shape[idx]))) if idx else 0.0
+    return size_m / peak if peak > 0 else 0.0
+
+
+def deformed(system: LinearSystem, shape: np.ndarray, phase: float, scale: float) -> Shape:
+    """Positions at vibration phase ``phase`` (rad) of the complex ``shape`` times ``scale``."""
+    nodes = [(m, i) for i, m in enumerate(system.dof_labels) if NODE.match(m)]
+    if not nodes:
+        raise ValueError("mode-shape drawing needs FEM node DOFs b{k}.n{i}.u|v|w (use --method fem)")
+    x = scale * np.real(shape * np.exp(1j * phase))
+    per_blade: dict[int, dict[int, np.ndarray]] = {}
+    for label, i in nodes:
+        b, n, comp = NODE.match(label).groups()  # type: ignore[union-attr]
+        node = per_blade.setdefault(int(b) - 1, {}).setdefault(int(n), np.zeros(4))
+        node[0] = system.dof_position_m[i]
+        node[1 + "uvw".index(comp)] = x[i]
+    t_fus = np.array([_dof(system, x, f"fus.{c}") for c in "xyz"])
+    r_fus = np.array([_dof(system, x, f"fus.r{c}") for c in "xyz"])
+    tilt = np.array([_dof(system, x, "susp.alpha"), _dof(system, x, "susp.beta"), 0.0])
+    shaft = -np.asarray(system.meta.get("suspension_point_m", (0.0, 0.0, -2.0)), float)
+    hub = t_fus + np.array([_dof(system, x, f"susp.{c}") for c in "uvw"]) + np.cross(tilt, shaft)
+    blades = []
+    for b in sorted(per_blade):
+        pts = np.array([per_blade[b][n] for n in sorted(per_blade[b])])
+        local = np.column_stack([pts[:, 0] + pts[:, 1], pts[:, 2], pts[:, 3]])
+        local = np.vstack([[0.0, 0.0, 0.0], local])  # from the hub centre
+        psi = system.blade_azimuths_rad[b] if b < len(system.blade_azimuths_rad) else 0.0
+        blades.append(local @ _rz(psi).T + hub)
+    return Shape(blades, hub, t_fus, r_fus)
+
+
+def _tube(points: np.ndarray, radius: float) -> list[trimesh.Trimesh]:
+    out = []
+    for a, b in zip(points[:-1], points[1:]):
+        if np.linalg.norm(b - a) > 1e-9:
+            out.append(trimesh.creation.cylinder(radius=radius, segment=np.array([a, b]), sections=8))
+    return out
+
+
+def _paint(mesh: trimesh.Trimesh, colour: tuple[int, int, int, int]) -> trimesh.Trimesh:
+    mesh.visual.face_colors = np.tile(colour, (len(mesh.faces), 1))
+    return mesh
+
+
+def meshes(cfg: ModelConfig, s: Shape, ghost: bool = False) -> list[trimesh.Trimesh]:
+    """Blades, hub, shaft and (for the helicopter) fuselage of the state ``s``."""
+    colour = (lambda part: COLOURS["ghost"]) if ghost else (lambda part: COLOURS[part])
+    parts = [_paint(m, colour("blade")) for blade in s.blades for m in _tube(blade, 0.06)]
+    parts.append(_paint(trimesh.creation.icosphere(2, radius=0.25).apply_translation(s.hub), colour("hub")))
+    if cfg.fuselage is not None and cfg.suspension is not None:
+        theta = np.linalg.norm(s.fuselage_rotation)
+        rigid = np.eye(4)
+        if theta > 0:
+            rigid = trimesh.transformations.rotation_matrix(theta, s.fuselage_rotation / theta)
+        rigid[:3, 3] += s.fuselage_translation
+        low = np.asarray(cfg.suspension.point_m, float)
+        shaft = trimesh.creation.cylinder(radius=0.12, segment=np.array([low, [0.0, 0.0, 0.0]]))
+        body = trimesh.creation.icosphere(3, radius=1.0)
+        body.apply_scale([6.0, 1.6, 1.5])
+        body.apply_translation(np.asarray(cfg.fuselage.cg_m, float))
+        tail = np.asarray(cfg.tail_rotor.hub_m, float) if cfg.tail_rotor is not None else np.array([11.5, 0, -0.3])
+        start = np.asarray(cfg.fuselage.cg_m, float) + [4.0, 0.0, 0.5]
+        boom = trimesh.creation.cylinder(radius=0.3, segment=np.array([start, tail]))
+        for m, part in ((shaft, "shaft"), (body, "fuselage"), (boom, "fuselage")):
+            parts.append(_paint(m.apply_transform(rigid), colour(part)))
+    return parts
+
+
+def scene(cfg: ModelConfig, deformed_shape: Shape, undeformed: Shape) -> trimesh.Scene:
+    """A trimesh scene of the deformed state with the undeformed one as a translucent ghost."""
+    sc = trimesh.Scene()
+    for k, m in enumerate(meshes(cfg, undeformed, ghost=True)):
+        sc.add_geometry(m, node_name=f"undeformed_{k}")
+    for k, m in enumerate(meshes(cfg, deformed_shape)):
+        sc.add_geometry(m, node_name=f"deformed_{k}")
+    return sc
