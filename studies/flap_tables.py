@@ -52,7 +52,8 @@ def main() -> None:
              f"cold (FE assembly, 23 mode sets), {times['warm']:.2f} s with the modes cached (target: 5 s).", "",
              "Criteria: P = inf rows within +-0.0001; mu <= 0.5 within 1 % or +-0.0005 (the larger).", "",
              "| table | quantity | rows | P=inf cells (ok) | mu<=0.5 cells (ok) | worst mu<=0.5 (x tol) "
-             "| mu>0.5 cells (within tol) | max abs diff mu>0.5 | max change N=4 | J=3 | exact product, mu<=0.5 |",
+             "| mu>0.5 cells (within tol) | max abs diff mu>0.5 (row, mu) | max change N=4 | J=3 "
+             "| exact product, mu<=0.5 |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     gaps, inf_gaps = [], []
     for number in tables.numbers():
@@ -78,9 +79,11 @@ def main() -> None:
             inf_cells = f"{ok.sum()} ({ok.sum() - off.sum()})"
             inf_gaps += [(number, t.quantity, t.mu[k], t.values[-1, k], h[-1, k]) for k in np.flatnonzero(off)]
         worst = np.max(np.abs(diff[low]) / tol[low])
+        i_hi, k_hi = np.unravel_index(np.nanargmax(np.where(high, np.abs(diff), -1.0)), diff.shape)
         hi_ok = (np.abs(diff[high]) <= tol[high]).sum()
         lines.append(f"| {number} | {t.quantity} | {t.row_name} | {inf_cells} | {low.sum()} ({low.sum() - bad.sum()}) "
-                     f"| {worst:.2f} | {high.sum()} ({hi_ok}) | {np.nanmax(np.abs(diff[high])):.4f} "
+                     f"| {worst:.2f} | {high.sum()} ({hi_ok}) "
+                     f"| {abs(diff[i_hi, k_hi]):.4f} at {t.rows[i_hi]:g}, {t.mu[k_hi]:.1f} "
                      f"| {np.nanmax(np.abs(h4 - h)[high]):.4f} | {np.nanmax(np.abs(hj - h)[high]):.4f} "
                      f"| {np.nanmax(np.abs(hk - h)[low]):.5f} |")
     lines += ["", "## P = inf cells off by more than 0.0001", "",
@@ -98,16 +101,20 @@ def main() -> None:
               "the theta_q tables (P = 1.15), at positive coupling (which lowers the effective flap frequency): "
               "there the second mode is near resonance with the third harmonic of the airloads. h9's second "
               "frequency per rev is " + ", ".join(f"{v:.3f} at P = {p:g}" for p, v in nu2.items()) +
-              "; it crosses 3 at P = 1.083, the report places that resonance near P = 1.1 (Appendix C text), "
-              "so its second-mode frequency is a little lower than the exact one. Such a shift moves the "
-              "derivatives most where the response is resonant and at high mu.",
-              "* **Harmonics and modes** (last two columns: h9 with N = 4 and with J = 3, against h9's N = 3, J = 2 "
-              "on the mu > 0.5 cells). Truncation moves the mu > 0.5 values by these amounts; the report's "
-              "values share the N = 3, J = 2 truncation, so truncation is not the cause of the differences, "
-              "but it bounds how much the high-mu numbers mean physically.",
+              "; it crosses 3 at P = 1.083, while the report places that resonance near P = 1.1 (Appendix C text), "
+              "which suggests its approximate second frequency lies a little below the exact one. Such a "
+              "shift moves the derivatives most where the response is resonant and at high mu. h9's modes are "
+              "converged in the mesh (64 instead of 32 elements changes CT_theta0(P = 1.04, mu = 0.5) by 2e-8).",
+              "* **Harmonics and modes** (columns 'max change N=4' and 'J=3': h9 with N = 4 or J = 3 against "
+              "h9's N = 3, J = 2, on the mu > 0.5 cells). Truncation moves the mu > 0.5 values by these "
+              "amounts; the report's values share the N = 3, J = 2 truncation, so truncation is not the cause "
+              "of the differences, but it bounds how much the high-mu numbers mean physically.",
               "* **theta_q = -inf rows of the alpha_c tables (23, 24).** The report prints 0. The exact limit is not "
               "0: the pitch feedback can cancel forcings shaped like U_T^2 (theta0, theta_s, theta_c: h9 gives 0 "
-              "there), but not the alpha_c forcing, shaped like U_T. h9 keeps the exact limit.",
+              "there), but not the alpha_c forcing, shaped like U_T. h9 keeps the exact limit. At mu > 0.5 it is "
+              "large and erratic: on the way to -inf the high-gain pitch feedback makes a fast pitch-flap mode "
+              "that crosses harmonic resonances (CT_alpha_c at mu = 0.7 is 0.003, -0.023, 3.8, -0.12 for "
+              "theta_q1 = -3, -10, -100, -1000), so these cells say nothing physical in either source.",
               "* **The product operator** (last column). The report's [Pi] uses the coefficients' harmonics up to "
               "N only; the exact Galerkin product (2N) changes the mu <= 0.5 cells by the amount shown, far "
               "inside the tolerance (for Table 1's N = 1 it matters at O(mu^2), see tests/test_flap_rigid.py).", ""]

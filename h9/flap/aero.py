@@ -125,9 +125,10 @@ def periodic_coefficients(modes: FlapModes | None, mu: float, aero: Aerodynamics
     v1 = ut**2 / 2
     v4 = mu * sin * ut / 2 if aero.alpha_c == "report" else mu * ut / 2
     forcing_v = np.stack([v1, v1 * sin, v1 * cos, v4, -ut / 2], axis=-1)  # (IN, n_r, 5)
+    gt = g.transpose(1, 0, 2)  # (IN, J+2, n_r): batched matrix products over the azimuths
     return PeriodicCoefficients(
-        damping=np.einsum("gpr,jpr->pgj", g, phi * ut / 2),
-        stiffness=np.einsum("gpr,jpr->pgj", g, dphi * mu * cos * ut / 2),
-        pitch=np.einsum("gpr,pr->pg", g, v1),
-        forcing=np.einsum("gpr,prk->pgk", g, forcing_v),
+        damping=gt @ (phi * ut / 2).transpose(1, 2, 0),
+        stiffness=gt @ (dphi * mu * cos * ut / 2).transpose(1, 2, 0),
+        pitch=(gt @ v1[:, :, None])[..., 0],
+        forcing=gt @ forcing_v,
     )

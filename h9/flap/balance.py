@@ -107,7 +107,7 @@ def solve(modes: FlapModes | None, gamma: float, mu: float, theta_q: float = 0.0
         # stiffness: elastic + centrifugal for the blade rows, the centrifugal relief m_y for the moment row
         stiff = np.vstack([modes.stiffness, modes.moment_mass, np.zeros(n_modes)]) * gamma_inv
         z = stiff[None] + c.stiffness - c.pitch[:, :, None] * modes.pitch_coupling[None, None, :]
-        h_all = (mass[:, :, None, None] * (theta2 @ eye)[None, None] + pi(c.damping) @ theta1 + pi(z))
+        h_all = mass[:, :, None, None] * theta2[None, None] + pi(c.damping) @ theta1 + pi(z)
         h_pitch = -pi(c.pitch)  # (J+2, size, size): the term -int s g V_1 p
         # unknowns: q_1..q_J, p ; equations: the J blade equations and the coupling constraint
         n_eq = (n_modes + 1) * size

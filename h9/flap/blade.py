@@ -15,7 +15,7 @@ The shape is piecewise cubic: per segment [r_k, r_k+1] it is stored by its end v
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,8 +38,8 @@ class FlapModes:
     """(J,) int (m R^3 / I_b) r phi_j dr"""
     pitch_ratio: np.ndarray
     """(J,) theta_qj / theta_q1 for an applied pitch-flap coupling theta_q1 (eq. C1)"""
-    pitch_coupling: np.ndarray = field(default=None)  # type: ignore[assignment]
-    """(J,) built-in pitch per unit q_j in rad (e.g. from delta3 or modal torsion); zeros if None"""
+    pitch_coupling: np.ndarray | None = None
+    """(J,) built-in pitch per unit q_j in rad (e.g. from delta3 or modal torsion); None: zeros"""
     source: str = ""
 
     def __post_init__(self) -> None:
