@@ -15,7 +15,7 @@ from functools import cache
 import numpy as np
 import pytest
 
-from h9.flap import derivatives, tables
+from h9.flap import Aerodynamics, derivatives, tables
 
 KNOWN_GAPS = {
     (2, 1.04, 0.5), (2, 1.08, 0.5), (3, 1.08, 0.4), (3, 1.08, 0.5), (3, 1.12, 0.5), (5, 1.04, 0.4), (5, 1.04, 0.5),
@@ -85,3 +85,15 @@ def test_cells_up_to_mu_half(number):
     known = {g for g in KNOWN_GAPS if g[0] == number}
     assert failing == known, f"unexpected: {sorted(failing - known)}; now agreeing: {sorted(known - failing)}"
     assert readable.sum() - len(known) >= 0.85 * readable.sum()
+
+
+def test_alpha_c_reading_decided_by_the_tables():
+    """The tables' alpha_c cells fit the report reading (mu sin psi U_T / 2), not the uniform inflow one."""
+    t = tables.table(11)  # CT_alpha_c
+    mu = [0.1, 0.5, 1.0]
+    cols = [list(t.mu).index(m) for m in mu]
+    printed = t.values[-1, cols]
+    for form, close in (("report", True), ("uniform", False)):
+        res = derivatives([np.inf], [5.0], mu, aero=Aerodynamics(alpha_c=form))
+        h = np.array([r["CT_alpha_c"] for r in res.records])
+        assert (np.abs(h - printed).max() <= 1e-4) == close, (form, h, printed)

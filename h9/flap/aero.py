@@ -7,10 +7,17 @@ It is written F = s sum_k V_k x_k - s [V^C_j q_j' + (V^K_j + theta_qj V_1) q_j] 
 forcing "controls" x = (theta0, theta_s, theta_c, alpha_c, lambda_0), all in rad (lambda_0, a uniform
 inflow ratio positive down through the disc, is dimensionless).
 
-The alpha_c forcing has two readings (see ``docs`` in :class:`Aerodynamics`): ``"report"``,
-V_4 = mu sin psi U_T / 2, which reproduces the tabulated alpha_c derivatives of Appendix C, and
-``"uniform"``, V_4 = mu U_T / 2 (the inflow lambda = -mu alpha_c of a tilted shaft), which is
-what Table 1 implies.
+The alpha_c forcing has two readings, and h9 offers both (``Aerodynamics.alpha_c``):
+
+* ``"report"`` (default): V_4 = mu sin(psi) U_T / 2. It reproduces every tabulated alpha_c derivative
+  of Appendix C at P = inf to the printed digit (e.g. CT_alpha_c = 0.0023, 0.0473, 0.1364 at
+  mu = 0.1, 0.5, 1.0) and the finite-P cells like the other derivatives. The default, because the
+  published tables and the CLI contract are defined by it.
+* ``"uniform"``: V_4 = mu U_T / 2, the inflow lambda = -mu alpha_c of a shaft tilted by alpha_c.
+  This is the physical shaft-angle derivative and the one Table 1 implies (CT = mu/4,
+  a0 = gamma mu / (6 P^2)); with it the tables' alpha_c cells are not reproduced
+  (CT_alpha_c(P = inf, mu = 0.1) = mu B^2 / 4 = 0.0235 against the printed 0.0023).
+  Use it for design work; tests/test_flap_rigid.py checks it against Table 1.
 """
 
 from __future__ import annotations
