@@ -114,12 +114,12 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_flap(args: argparse.Namespace) -> int:
-    from h9.flap import Aerodynamics, derivatives, parse_list
+    from h9.flap.api import from_arguments
 
+    cfg = config.load(args.model, _overrides(args.set)) if args.model else None
     try:
-        lists = {k: parse_list(getattr(args, k), f"--{k.replace('_', '-')}") for k in ("P", "gamma", "mu", "theta_q")}
-        res = derivatives(**lists, n_modes=args.modes, n_harmonics=args.harmonics,
-                          aero=Aerodynamics(alpha_c=args.alpha_c))
+        res = from_arguments(args.mu, args.P, args.gamma, args.theta_q, model=cfg, speed_hz=args.speed,
+                             n_modes=args.modes, n_harmonics=args.harmonics, alpha_c=args.alpha_c)
     except ValueError as err:  # messages start with the argument's name (API spelling: theta_q)
         msg = str(err)
         raise UsageError(msg if msg.startswith("--") else "--" + msg.replace("theta_q", "theta-q", 1)) from None
@@ -231,14 +231,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_mode_shape)
 
     p = sub.add_parser("flap", help="flap-response derivatives (NASA TN D-7856 harmonic balance)")
-    p.add_argument("--P", required=True, help="flap frequencies per rev: LIST (a,b,c or START:STOP:STEP), inf allowed")
-    p.add_argument("--gamma", required=True, help="Lock numbers: LIST")
+    p.add_argument("--P", help="flap frequencies per rev: LIST (a,b,c or START:STOP:STEP), inf allowed")
+    p.add_argument("--gamma", help="Lock numbers: LIST (with --model: one value, default from the blade)")
     p.add_argument("--mu", required=True, help="advance ratios: LIST")
     p.add_argument("--theta-q", dest="theta_q", default="0", help="pitch-flap coupling of mode 1: LIST (-inf allowed)")
     p.add_argument("--modes", type=int, default=2, help="elastic flap modes J (default 2)")
     p.add_argument("--harmonics", type=int, default=3, help="harmonics N (default 3)")
     p.add_argument("--alpha-c", dest="alpha_c", choices=("report", "uniform"), default="report",
                    help="alpha_c forcing: report (reproduces Appendix C) or uniform (inflow -mu alpha_c, Table 1)")
+    p.add_argument("--model", help="instead of the report's uniform blade: the blade of this model file, own modes")
+    p.add_argument("--speed", type=float, default=None, help="main-rotor speed in Hz (with --model)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model value (with --model)")
     p.add_argument("--format", choices=("json", "csv"), default="json")
     p._negative_number_matcher = re.compile(r"^-(inf|\d|\.\d)")  # LIST values such as -inf or -1.1:0.8:0.1
     p.set_defaults(func=_cmd_flap)

@@ -75,3 +75,15 @@ def test_cli_bad_input_exits_2_with_one_line(argv, word, capsys):
     assert main(["flap", *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and word in err
+
+
+def test_cli_model_blade(capsys):
+    """`h9 flap --model`: the configured blade's own modes; P and theta_q come from the blade."""
+    assert main(["flap", "--model", "blade_articulated", "--speed", "6", "--mu", "0,0.2", "--gamma", "4",
+                 "--set", "rotor.delta3_deg=0", "--format", "csv"]) == 0
+    rows = list(csv.DictReader(io.StringIO(capsys.readouterr().out)))
+    assert len(rows) == 2 and float(rows[0]["gamma"]) == 4.0
+    assert 1.0 < float(rows[0]["P"]) < 1.1 and abs(float(rows[0]["theta_q"])) < 1e-9  # hinged blade, no delta3
+    assert float(rows[1]["CT_theta0"]) > float(rows[0]["CT_theta0"]) > 0.15
+    assert main(["flap", "--model", "blade_articulated", "--mu", "0"]) == 2
+    assert "--speed" in capsys.readouterr().err

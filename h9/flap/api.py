@@ -206,3 +206,33 @@ def reproduce(table: Table, **options: object) -> np.ndarray:
         res = derivatives([p], [table.gamma], list(table.mu), [q], **options)  # type: ignore[arg-type]
         out[i] = [r[table.quantity] for r in res.records]
     return out
+
+
+def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, theta_q: str = "0", *,
+                   model: ModelConfig | None = None, speed_hz: float | None = None, n_modes: int = 2,
+                   n_harmonics: int = 3, alpha_c: str = "report") -> FlapResults:
+    """``h9 flap`` in one call: LIST strings in, results out; ValueError messages name the argument.
+
+    Without ``model``: the report's uniform cantilever over every (P, gamma, theta_q, mu). With a
+    model (a configuration with a [blade]): that blade's own modes at ``speed_hz`` over mu; gamma
+    (one value) defaults to its :func:`lock_number`; P and theta_q are the blade's own.
+    """
+    aero = Aerodynamics(alpha_c=alpha_c)  # type: ignore[arg-type]
+    mus = parse_list(mu, "--mu")
+    if model is None:
+        if P is None or gamma is None:
+            raise ValueError(f"--{'P' if P is None else 'gamma'}: required (or give --model)")
+        return derivatives(parse_list(P, "--P"), parse_list(gamma, "--gamma"), mus, parse_list(theta_q, "--theta-q"),
+                           n_modes=n_modes, n_harmonics=n_harmonics, aero=aero)
+    if P is not None:
+        raise ValueError("--P: not with --model (the blade's modes set P)")
+    if speed_hz is None or not speed_hz > 0:
+        raise ValueError(f"--speed: a positive rotor speed in Hz is needed with --model, got {speed_hz}")
+    g = None
+    if gamma is not None:
+        values = parse_list(gamma, "--gamma")
+        if len(values) != 1 or not 0 < values[0] < math.inf:
+            raise ValueError(f"--gamma: one positive Lock number with --model, got {gamma!r}")
+        g = values[0]
+    res, _ = blade_derivatives(model, speed_hz, mus, gamma=g, n_modes=n_modes, n_harmonics=n_harmonics, aero=aero)
+    return res
