@@ -129,7 +129,8 @@ def test_paper_tables_gyrblad(table):
 
 
 def test_signs_of_pitch_and_delta3_do_not_change_frequencies():
+    """Mirror symmetries of the blade; 1e-7 is the dense eigen-solver's precision here (|lambda|max ~ 1e5 rad/s)."""
     ref = solve(linear_system(config.load("blade_articulated"), 6.0), 15).frequency_hz
     for over in ({"rotor.pitch_deg": -30.0}, {"rotor.delta3_deg": 30.0}):
         got = solve(linear_system(config.load("blade_articulated", over), 6.0), 15).frequency_hz
-        assert got == pytest.approx(ref, rel=1e-9)
+        assert got == pytest.approx(ref, rel=1e-7)

@@ -88,3 +88,25 @@ def test_tail_rotor_spin_is_a_gyroscopic_term(h9_cfg):
     # Euler: J w' + w x h = 0, i.e. D = -[h]x with h = J_s Omega_tr e_y
     assert dD[3:6, 3:6] == pytest.approx(np.array([[0, 0, -h], [0, 0, 0], [h, 0, 0]]), rel=1e-12)
     assert np.count_nonzero(dD) == 2
+
+
+@pytest.mark.parametrize("speed_hz", [0.0, 6.0])
+def test_rigid_motion_costs_only_the_free_body_springs(h9_cfg, speed_hz):
+    """Turned or shifted as a whole, the spinning free helicopter is still in equilibrium: K z = K_free z."""
+    hm = HelicopterModel(h9_cfg, speed_hz)
+    s = hm.system()
+    k_free = hm._free_body_springs()
+    for j in range(6):
+        z = np.zeros(s.n_dof)
+        z[j] = 1.0
+        r = s.K @ z
+        r[:6] -= k_free[:, j]
+        assert np.max(np.abs(r)) < 1e-6 * np.max(np.abs(k_free)), s.dof_labels[j]
+
+
+def test_table8_rigid_body_modes(table8_modes):
+    """Modes 1-5 (free-body springs with the spinning rotor) as GYRBLAD and SIMPACK give them."""
+    ref = paper_table(8)
+    for i in range(5):
+        assert table8_modes.frequency_hz[i] == pytest.approx(ref[i].freq_hz["fem"], rel=0.01), f"mode {i + 1}"
+        assert abs(table8_modes.damping_ratio[i]) < 0.005

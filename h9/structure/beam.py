@@ -9,11 +9,15 @@ consistent and integrated exactly by Gauss quadrature. Per unit length the eleme
 * elastic stiffness: EA u'^2, EIzz v''^2 + 2 EIyz v'' w'' + EIyy w''^2, GJ phi'^2;
 * centrifugal (rotating-frame) terms at speed Omega (rad/s), with tension N(x):
   geometric stiffness N (v'^2 + w'^2), trapeze N (Iyy + Izz)/A phi'^2, spin softening -Omega^2 rhoA (u^2 + v^2),
-  propeller moment Omega^2 rho (Izz - Iyy) phi^2 (= Omega^2 rho (I_lag - I_flap) cos 2 alpha), and the Coriolis
-  coupling 2 Omega rhoA between u' and v (a skew gyroscopic matrix).
+  the Coriolis coupling 2 Omega rhoA between u' and v;
+* the section's rotational kinetic energy 1/2 w^T J(theta) w with w = Omega e_z + theta' to second order in the
+  section rotation theta = (phi, -w', v'): its Omega^2 part contains the propeller moment
+  Omega^2 rho (Izz - Iyy) phi^2 (= Omega^2 rho (I_lag - I_flap) cos 2 alpha), its Omega part small gyroscopic
+  couplings of the section rotations. Kept whole, a rigid rotation of a spinning blade costs no energy.
 
-``element_matrices`` returns M, G, K0, K_omega2, K_N for the tension of unit Omega^2: at speed Omega the
-element stiffness is K0 + Omega^2 (K_omega2 + K_N) and the damping (gyroscopic) matrix Omega G.
+``element_matrices`` returns M, C, K0, K_omega2, K_N for unit Omega (tension of unit Omega^2): the kinetic energy
+has the bilinear part Omega q'^T C q, so the gyroscopic matrix is Omega G with G = C - C^T, and at speed Omega
+the element stiffness is K0 + Omega^2 (K_omega2 + K_N).
 """
 
 from __future__ import annotations
@@ -34,10 +38,18 @@ class ElementMatrices:
     """12 x 12 element matrices (see module docstring)."""
 
     M: np.ndarray
-    G: np.ndarray
+    C: np.ndarray
     K0: np.ndarray
     K_omega2: np.ndarray
     K_N: np.ndarray
+    spin_moment: np.ndarray
+    """2 x 12: int J_yz theta_y and int J_yz theta_z, the section's equilibrium spin moment Omega^2 J_yz
+    (about x, per unit Omega^2) paired with the bending rotations; it couples hub and section rotations"""
+
+    @property
+    def G(self) -> np.ndarray:
+        """Gyroscopic matrix for unit Omega."""
+        return self.C - self.C.T
 
 
 def _shape_rows(L: float, xi: float) -> dict[str, np.ndarray]:
@@ -76,7 +88,10 @@ def _shape_rows(L: float, xi: float) -> dict[str, np.ndarray]:
 def element_matrices(L: float, sec: Section, tension: Callable[[float], float]) -> ElementMatrices:
     """Matrices of one element of length ``L`` (m); ``tension(s)`` is N (N) at s in [0, L] for unit Omega^2."""
     M = np.zeros((12, 12))
-    G = np.zeros((12, 12))
+    C = np.zeros((12, 12))
+    J0 = section_inertia_tensor(sec)
+    C_sec, E_sec = section_spin_forms(J0)
+    spin_moment = np.zeros((2, 12))
     K0 = np.zeros((12, 12))
     Kw = np.zeros((12, 12))
     KN = np.zeros((12, 12))
@@ -102,11 +117,33 @@ def element_matrices(L: float, sec: Section, tension: Callable[[float], float]) 
             + sec.EIyz * (outer("ddv", "ddw") + outer("ddw", "ddv"))
             + sec.GJ * outer("dphi", "dphi")
         )
-        Kw += wt * (
-            -sec.rhoA * (outer("u", "u") + outer("v", "v")) + sec.propeller_inertia_kg_m * outer("phi", "phi")
-        )
+        rot = np.vstack([r["phi"], -r["dw"], r["dv"]])  # section rotation (rx, ry, rz)
+        Kw += wt * (-sec.rhoA * (outer("u", "u") + outer("v", "v")) - rot.T @ E_sec @ rot)
         N = tension(xi * L)
         KN += wt * N * (outer("dv", "dv") + outer("dw", "dw") + sec.trapeze_ratio_m2 * outer("dphi", "dphi"))
         # Coriolis: T has rhoA Omega ((x + u) v' - v u'): u-eq gets -2 rhoA Omega v', v-eq +2 rhoA Omega u'
-        G += wt * 2.0 * sec.rhoA * (outer("v", "u") - outer("u", "v"))
-    return ElementMatrices(M, G, K0, Kw, KN)
+        C += wt * (sec.rhoA * (outer("v", "u") - outer("u", "v")) + rot.T @ C_sec @ rot)
+        spin_moment += wt * J0[1, 2] * rot[1:]
+    return ElementMatrices(M, C, K0, Kw, KN, spin_moment)
+
+
+def section_inertia_tensor(sec: Section) -> np.ndarray:
+    """Mass moment of inertia tensor of the section per unit length (kg m) in hub axes."""
+    return np.array([[sec.rhoIp, 0.0, 0.0], [0.0, sec.rhoIyy, -sec.rhoIyz], [0.0, -sec.rhoIyz, sec.rhoIzz]])
+
+
+def section_spin_forms(J0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """C, E of the section's rotational kinetic energy for unit Omega about z, to second order in theta:
+
+    1/2 (e_z + theta')^T Lambda J0 Lambda^T (e_z + theta') = ... + theta'^T C theta + 1/2 theta^T E theta,
+    C = J0 W - 1/2 [J0 e_z]x and E = W^T J0 W + 1/2 (J0 e_z e_z^T + e_z e_z^T J0) - (e_z^T J0 e_z) I, W = [e_z]x.
+    """
+    ez = np.array([0.0, 0.0, 1.0])
+    W = _skew(ez)
+    C = J0 @ W - 0.5 * _skew(J0 @ ez)
+    E = W.T @ J0 @ W + 0.5 * (np.outer(J0 @ ez, ez) + np.outer(ez, J0 @ ez)) - (ez @ J0 @ ez) * np.eye(3)
+    return C, E
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])

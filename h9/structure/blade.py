@@ -46,15 +46,16 @@ def mesh(blade: BladeConfig, n_elements: int | None = None) -> np.ndarray:
 class BladeMatrices:
     """Blade matrices for unit Omega (Omega-independent parts) and DOF tables.
 
-    Reduced matrices (clamp and hinges applied, DOFs relative to the hub frame): M, G (Coriolis),
-    K0 (elastic), Kw (spin softening and propeller moment, from the kinetic energy), KN (centrifugal
-    tension: geometric and trapeze stiffness, from the strain energy). ``T`` maps reduced DOFs to the
-    "full" DOFs (6 per node copy, root node included), where ``full_M``, ``full_Mt`` (translational
-    mass only), ``full_G`` and ``full_Kw`` live and ``copy_x`` gives the radius of every node copy.
+    Reduced matrices (clamp and hinges applied, DOFs relative to the hub frame): M, C (the kinetic
+    bilinear form q'^T C q per unit Omega: Coriolis and section spin terms; G = C - C^T), K0 (elastic),
+    Kw (spin softening and propeller moment, from the kinetic energy), KN (centrifugal tension: geometric
+    and trapeze stiffness, from the strain energy). ``T`` maps reduced DOFs to the "full" DOFs (6 per
+    node copy, root node included), where ``full_M``, ``full_Mt`` (translational mass only), ``full_C``
+    and ``full_Kw`` live and ``copy_x`` gives the radius of every node copy.
     """
 
     M: np.ndarray
-    G: np.ndarray
+    C: np.ndarray
     K0: np.ndarray
     Kw: np.ndarray
     KN: np.ndarray
@@ -65,9 +66,16 @@ class BladeMatrices:
     T: np.ndarray
     full_M: np.ndarray
     full_Mt: np.ndarray
-    full_G: np.ndarray
+    full_C: np.ndarray
     full_Kw: np.ndarray
     copy_x: np.ndarray
+    spin_moment: np.ndarray
+    """2 x n reduced: int J_yz theta_y, int J_yz theta_z (see beam.ElementMatrices.spin_moment)"""
+
+    @property
+    def G(self) -> np.ndarray:
+        """Gyroscopic matrix per unit Omega (reduced DOFs)."""
+        return self.C - self.C.T
 
     def at(self, omega: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, D, K (SI) at rotor speed ``omega`` (rad/s) on a hub turning about a fixed axis."""
@@ -126,7 +134,8 @@ def blade_matrices(
 
     # Element assembly: element e joins node e (outboard copy if split) and node e + 1 (inboard copy).
     M = np.zeros((n_full, n_full))
-    Mt, G, K0, Kw, KN = (np.zeros_like(M) for _ in range(5))
+    Mt, C, K0, Kw, KN = (np.zeros_like(M) for _ in range(5))
+    spin_moment = np.zeros((2, n_full))
     for e in range(len(x) - 1):
         a, b = x[e], x[e + 1]
         L = b - a
@@ -149,17 +158,18 @@ def blade_matrices(
         ix = np.ix_(idx, idx)
         M[ix] += em.M
         Mt[ix] += em_t.M
-        G[ix] += em.G
+        C[ix] += em.C
         K0[ix] += em.K0
         Kw[ix] += em.K_omega2
         KN[ix] += em.K_N
+        spin_moment[:, idx] += em.spin_moment
 
     def reduce(A: np.ndarray) -> np.ndarray:
         return T.T @ A @ T
 
     return BladeMatrices(
         M=reduce(M),
-        G=reduce(G),
+        C=reduce(C),
         K0=reduce(K0),
         Kw=reduce(Kw),
         KN=reduce(KN),
@@ -170,7 +180,8 @@ def blade_matrices(
         T=T,
         full_M=M,
         full_Mt=Mt,
-        full_G=G,
+        full_C=C,
         full_Kw=Kw,
         copy_x=np.array([x[i] for i, _ in copies]),
+        spin_moment=spin_moment @ T,
     )

@@ -196,7 +196,7 @@ class HelicopterModel:
         M = self.M0.copy()
         C = np.zeros_like(M)
         E = np.zeros_like(M)
-        Mbb, Cbb, Ebb = self.bm.M, 0.5 * self.omega * self.bm.G, -(self.omega**2) * self.bm.Kw
+        Mbb, Cbb, Ebb = self.bm.M, self.omega * self.bm.C, -(self.omega**2) * self.bm.Kw
         for k in range(self.n_blades):
             b = self._blade_slice(k)
             M[b, b], C[b, b], E[b, b] = Mbb, Cbb, Ebb
@@ -213,7 +213,7 @@ class HelicopterModel:
         Mr, Cr, Er = (np.zeros((NF, n)) for _ in range(3))
         Mc, Cc, Ec = (np.zeros((nbt, NF)) for _ in range(3))
         Mf, Mt = bm.full_M, bm.full_Mt
-        C0 = 0.5 * w * bm.full_G
+        C0 = w * bm.full_C
         E0 = -(w**2) * bm.full_Kw
         T = bm.T
         f = slice(0, NF)
@@ -255,6 +255,11 @@ class HelicopterModel:
             Cc[bc] += Cfb.T
             # (c) m v0.(eta x (Omega e_z x u)) = -Omega^2 sum m x u_y eta_z
             Efb = w**2 * Et.T @ Lc.T @ lin_Mt_T
+            Er[:, b] += Efb
+            Ec[bc] += Efb.T
+            # (f) the section's spin moment Omega^2 J_yz (about x; nonzero with pitch) times the second-order
+            # part 1/2 eta x theta of the composed section rotation: 1/2 Omega^2 J_yz (eta_y theta_z - eta_z theta_y)
+            Efb = 0.5 * w**2 * Et.T @ np.vstack([np.zeros(self.nb), bm.spin_moment[1], -bm.spin_moment[0]])
             Er[:, b] += Efb
             Ec[bc] += Efb.T
             # (b) 1/2 Omega I2 (eta'_x eta_y + eta'_y eta_x) and (e) -1/2 Omega^2 I2 (eta_x^2 + eta_z^2)
