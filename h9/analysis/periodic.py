@@ -53,11 +53,6 @@ class PeriodicSystem:
         A[n:] = -np.linalg.solve(M, np.hstack([K, D]))
         return A
 
-    def project(self, basis: np.ndarray, base: LinearSystem) -> PeriodicSystem:
-        """Galerkin reduction q = basis @ eta (basis real, n x r); ``base`` describes the reduced DOFs."""
-        c = np.einsum("ia,xhij,jb->xhab", basis, self.coefficients, basis)
-        return PeriodicSystem(base, c, self.fit_error)
-
     @classmethod
     def from_system(cls, system: LinearSystem, tol: float = 1e-6, max_harmonics: int = 16) -> PeriodicSystem:
         """Fit the series to ``system.at_azimuth`` (see module docstring).
