@@ -7,8 +7,17 @@ Layers, each usable alone: :mod:`~h9.flap.fourier` (Appendix B operators), :mod:
 """
 
 from h9.flap.aero import Aerodynamics
-from h9.flap.api import DERIVATIVES, KEYS, FlapResults, blade_derivatives, derivatives, lock_number, parse_list
+from h9.flap.api import (
+    DERIVATIVES,
+    KEYS,
+    FlapResults,
+    blade_derivatives,
+    derivatives,
+    lock_number,
+    parse_list,
+    reproduce,
+)
 from h9.flap.balance import Response, solve
 
 __all__ = ["DERIVATIVES", "KEYS", "Aerodynamics", "FlapResults", "Response", "blade_derivatives", "derivatives",
-           "lock_number", "parse_list", "solve"]
+           "lock_number", "parse_list", "reproduce", "solve"]
