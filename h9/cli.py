@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from h9 import __version__, config
-from h9.analysis import ANALYSES
+from h9.analysis import ANALYSES, FRAMES
 from h9.build import METHODS
 
 
@@ -46,6 +46,8 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy) or mbs (Exudyn)")
     p.add_argument("--analysis", choices=ANALYSES, default="frozen",
                    help="frozen (the paper's), mbc (multiblade coordinates) or floquet")
+    p.add_argument("--frame", choices=FRAMES, default="fixed",
+                   help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
 
@@ -66,7 +68,10 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     cfg = config.load(args.model, _overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
     n_modes = args.n if args.n is not None else (DEFAULT_MODES_LARGE if system.n_dof > 600 else None)
-    modes = analyse(system, args.analysis, n_modes=n_modes)
+    try:
+        modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
+    except ValueError as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
+        raise UsageError(f"--analysis {args.analysis}: {err}") from None
     records = modes.records()
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
