@@ -46,8 +46,6 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy) or mbs (Exudyn)")
     p.add_argument("--analysis", choices=ANALYSES, default="frozen",
                    help="frozen (the paper's), mbc (multiblade coordinates) or floquet")
-    p.add_argument("--frame", choices=FRAMES, default="fixed",
-                   help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
 
@@ -198,6 +196,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("modes", help="eigenfrequencies, damping and labels at one rotor speed")
     _add_model_options(p)
+    p.add_argument("--frame", choices=FRAMES, default="fixed",
+                   help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
     p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz (default 0)")
     p.add_argument("--n", type=int, default=None, help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
