@@ -37,10 +37,11 @@ _CANTILEVER_BETA = (1.875104, 4.694091, 7.854757, 10.995541, 14.137168)
 """beta_n L of the nonrotating cantilever; (beta_1/beta_j)^2 = 0.1596 for j = 2 is the report's 0.16."""
 
 _UNIFORM_BLADE = {
-    "length_m": 8.0, "width_m": 0.2, "thickness_m": 0.05, "youngs_modulus_pa": 71.73e9, "shear_modulus_pa": 26.9e9,
+    "length_m": 8.0, "width_m": 0.01, "thickness_m": 0.001, "youngs_modulus_pa": 71.73e9, "shear_modulus_pa": 26.9e9,
     "density_kg_m3": 2796.0, "torsion_factor": 0.843, "tension": "exact",
 }
-"""Geometry of the uniform cantilever; only EI / (m Omega^2 R^4) matters, which the scaling sets."""
+"""The uniform cantilever; only EI / (m Omega^2 R^4) matters, which the scaling sets. The section is
+thin (t / R = 1.25e-4) so that its rotary inertia, absent from the report's beam, is negligible (~1e-8)."""
 
 
 def pitch_ratios(n_modes: int) -> np.ndarray:
