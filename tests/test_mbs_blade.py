@@ -66,10 +66,13 @@ def test_high_torsion_within_0p3_percent(blade_tables, number):
         assert f == pytest.approx(r.freq_hz["fem"], rel=3e-3), r.mode
 
 
-@pytest.mark.parametrize("number", [3, 5])
-def test_labels_and_order(blade_tables, number):
+@pytest.mark.parametrize("number, limit_hz", [(3, 1e9), (4, 240.0), (5, 1e9)])
+def test_labels_and_order(blade_tables, number, limit_hz):
+    """The paper's labels, from the modal kinetic energy per family; Table 4's 242 Hz mode (paper 5.T) is
+    flap-dominated here and in the project's FEM (11.F), so that table is checked below 240 Hz."""
     rows, modes = blade_tables[number]
-    assert [lab for _, _, lab, _ in paired(rows, modes)] == [r.mode for r in rows if r.freq_hz["fem"] > 0]
+    pairs = [(lab, r.mode) for r, f, lab, _ in paired(rows, modes) if r.freq_hz["fem"] < limit_hz]
+    assert [p[0] for p in pairs] == [p[1] for p in pairs]
 
 
 @pytest.mark.parametrize("number", [3, 4, 5])
@@ -125,11 +128,12 @@ def test_deformed_steady_state_stretch_matches_tension_integral():
     cfg, speed = table_case(5, **{"blade.tension": "exact"})
     sys = linear_system(cfg, speed, equilibrium="deformed")
     q = sys.meta["coordinates"]
-    axial = np.array([lab.endswith(".u") for lab in sys.dof_labels])
+    tip = int(np.argmax(np.where([lab.endswith(".u") for lab in sys.dof_labels], sys.dof_position_m, -1.0)))
+    assert sys.dof_position_m[tip] == pytest.approx(cfg.blade.length_m)
     b, omega = cfg.blade, 2 * np.pi * speed
     k = omega * np.sqrt(b.density_kg_m3 / b.youngs_modulus_pa)
     expected = np.tan(k * b.length_m) / k - b.length_m
-    assert q[axial].sum() == pytest.approx(expected, rel=1e-4)
+    assert q[tip] == pytest.approx(expected, rel=1e-4)
     nominal = solve(linear_system(cfg, speed), 12).frequency_hz
     deformed = solve(sys, 12).frequency_hz
     assert np.max(np.abs(deformed / nominal - 1)) < 1e-3
@@ -162,3 +166,47 @@ def test_clamp_offset_only_without_hinges():
     assert chain.stations(hinged.blade)[0] == 0.0
     assert chain.stations(clamped.blade)[0] == pytest.approx(chain.CLAMP_OFFSET * 8.0 / 64)
     assert {0.25, 0.5, 0.75} <= set(np.round(chain.stations(hinged.blade), 12))
+
+
+def test_mode_shapes_match_fem():
+    """Physical coordinates: blade-tip-displacement shapes agree with the FEM's nodal ones (MAC > 0.999)."""
+    from h9.modes import mac
+    from h9.structure.assembly import linear_system as fem_system
+
+    cfg, speed = table_case(4)
+    a, b = fem_system(cfg, speed), linear_system(cfg, speed)
+    ma, mb = solve(a, 12), solve(b, 12)
+    assert ma.labels == mb.labels
+
+    def rows(system):
+        out = {}
+        for i, (lab, x) in enumerate(zip(system.dof_labels, system.dof_position_m)):
+            c = lab.rsplit(".", 1)[-1]
+            if c in ("u", "v", "w", "rx") and x > 0.3 and abs(x / 0.25 - round(x / 0.25)) < 1e-9:
+                out[(c, round(float(x), 6))] = i
+        return out
+
+    ra, rb = rows(a), rows(b)
+    common = sorted(set(ra) & set(rb))
+    assert len(common) > 100
+    m = mac(ma.shapes[[ra[k] for k in common]], mb.shapes[[rb[k] for k in common]])
+    assert np.all(np.diag(m) > 0.999)
+
+
+def test_physical_coordinates_keep_the_eigenvalues():
+    """The exported system (segment-tip coordinates) has the joint-coordinate system's eigenvalues."""
+    import scipy.linalg as sla
+
+    from h9.mbs.tree import linearize
+
+    cfg, speed = table_case(4, **{"blade.n_segments": 16, "blade.tension": "exact"})
+    omega = 2 * np.pi * speed
+    tree = build(fixed_hub_joints(cfg, omega))
+    from h9.mbs.assembly import equilibrium_state
+
+    M, D, K = linearize(tree, equilibrium_state(tree, "nominal"))
+    n = len(M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    joint = np.sort_complex(sla.eigvals(A))
+    exported = np.sort_complex(sla.eigvals(linear_system(cfg, speed).state_matrix()))
+    np.testing.assert_allclose(np.sort(np.abs(exported)), np.sort(np.abs(joint)), rtol=1e-8)

@@ -29,8 +29,9 @@ import numpy as np
 
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
+from h9.mbs.coordinates import physical
 from h9.mbs.helicopter import helicopter_joints
-from h9.mbs.rotor import blade_azimuths, fixed_hub_joints, tension_correction
+from h9.mbs.rotor import blade_azimuths, blade_frames, fixed_hub_joints, tension_correction
 from h9.mbs.tree import Tree, build, linearize, simulation_settings
 
 Equilibrium = Literal["nominal", "deformed"]
@@ -75,18 +76,20 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     residual = float(np.max(np.abs(tree.residual(q)[free])))
     M, D, K = linearize(tree, q)
     K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
-    sel = [joints[i] for i in free]
+    p = physical(joints, free, blade_frames(cfg, joints))
+    M = p.transform(M)
     return LinearSystem(
         M=0.5 * (M + M.T),
-        D=D,
-        K=K,
-        dof_labels=tuple(j.label for j in sel),
-        dof_family=tuple(j.family for j in sel),
-        blade_index=np.array([j.blade for j in sel]),
-        blade_dof=np.array([j.blade_dof for j in sel]),
-        dof_position_m=np.array([j.radius_m for j in sel]),
+        D=p.transform(D),
+        K=p.transform(K),
+        dof_labels=p.labels,
+        dof_family=p.families,
+        blade_index=p.blade_index,
+        blade_dof=p.blade_dof,
+        dof_position_m=p.position_m,
         omega_rad_s=omega,
         blade_azimuths_rad=blade_azimuths(cfg),
         meta={"method": "mbs", "equilibrium": equilibrium, "tension": cfg.blade.tension,
-              "n_segments": cfg.blade.n_segments, "coordinates": q[free], "equilibrium_residual": residual},
+              "n_segments": cfg.blade.n_segments, "coordinates": p.forward @ q[free],
+              "equilibrium_residual": residual},
     )

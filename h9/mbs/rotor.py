@@ -28,14 +28,21 @@ def fixed_hub_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
     return joints
 
 
+def blade_frames(cfg: ModelConfig, joints: list[Joint]) -> dict[int, np.ndarray]:
+    """Blade k's axes (columns: radial, in plane, rotor axis; global components) at the reference state."""
+    frames = {}
+    for k, psi in enumerate(blade_azimuths(cfg)):
+        first = next(j for j in joints if j.blade == k)
+        frames[k] = joints[first.parent].frame @ blade_chain.rot_z(psi)
+    return frames
+
+
 def tension_correction(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
     """Midpoint-tension stiffness correction over all joints (zero for tension = 'exact')."""
     n = len(joints)
     dK = np.zeros((n, n))
     blades = np.array([j.blade for j in joints])
-    for k, psi in enumerate(blade_azimuths(cfg)):
+    for k, frame in blade_frames(cfg, joints).items():
         idx = np.flatnonzero(blades == k)
-        hub = joints[joints[idx[0]].parent]
-        frame = hub.frame @ blade_chain.rot_z(psi)
         dK[np.ix_(idx, idx)] = blade_chain.tension_correction(cfg.blade, omega, [joints[i] for i in idx], frame)
     return dK

@@ -30,6 +30,8 @@ error. Measured on the H9 (32 segments, 40 modes): with steps of 1e-5 m or rad t
 agree with those for 3e-5 to 4e-8 relative (free-body modes included; 5e-7 against 1e-6, where
 round-off starts to show), and turning the rotor by 36 deg changes none by more than 6e-8. A
 single forward difference with the best step is ~3e-6 off on the free-body modes."""
+THREADS = 1
+"""Exudyn threads for the Jacobians."""
 MINIMUM_COORDINATE = 1e-2
 """Coordinate size (m or rad) below which the step is RELATIVE_EPSILON * MINIMUM_COORDINATE = 1e-5."""
 
@@ -96,6 +98,7 @@ def simulation_settings(step_factor: float = 1.0) -> exu.SimulationSettings:
     nd.relativeEpsilon = RELATIVE_EPSILON * step_factor
     nd.minimumCoordinateSize = MINIMUM_COORDINATE
     s.staticSolver.verboseMode = 0
+    s.parallel.numberOfThreads = THREADS
     s.solution.file.write = False
     return s
 
@@ -179,15 +182,41 @@ def build(joints: list[Joint]) -> Tree:
     return Tree(joints, sc, mbs, node, obj)
 
 
+def _jacobian(tree: Tree, q: np.ndarray, step_factor: float, velocity: bool) -> np.ndarray:
+    """-d(RHS)/dq (stiffness) or -d(RHS)/dq' (damping) by Exudyn's forward differences."""
+    tree.mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
+    sim = simulation_settings(step_factor)
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(tree.mbs, sim)
+    if velocity:
+        solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=0.0, scalarFactor_ODE2_t=-1.0, scalarFactor_ODE1=0.0)
+    else:
+        solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=-1.0, scalarFactor_ODE2_t=0.0, scalarFactor_ODE1=0.0)
+    J = np.array(solver.GetSystemJacobian())[: tree.n, : tree.n]
+    solver.FinalizeSolver(tree.mbs, sim)
+    return J
+
+
+def mass_matrix(tree: Tree, q: np.ndarray) -> np.ndarray:
+    tree.mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
+    sim = simulation_settings()
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(tree.mbs, sim)
+    solver.ComputeMassMatrix(tree.mbs)
+    M = np.array(solver.GetSystemMassMatrix())[: tree.n, : tree.n]
+    solver.FinalizeSolver(tree.mbs, sim)
+    return M
+
+
 def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and the reference speeds."""
-    sd = tree.mbs.systemData
-    sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
-    M, K1, D1 = tree.mbs.ComputeLinearizedSystem(simulation_settings())
-    sd.SetODE2Coordinates(np.zeros(tree.n) if q is None else q, exu.ConfigurationType.Initial)
-    _, K2, D2 = tree.mbs.ComputeLinearizedSystem(simulation_settings(2.0))
-    K = 2.0 * np.asarray(K1) - np.asarray(K2)
-    D = 2.0 * np.asarray(D1) - np.asarray(D2)
+    """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and the reference speeds.
+
+    K and D: Richardson extrapolation 2 J(e) - J(2 e) of Exudyn's forward differences.
+    """
+    q = np.zeros(tree.n) if q is None else q
+    M = mass_matrix(tree, q)
+    K = 2.0 * _jacobian(tree, q, 1.0, False) - _jacobian(tree, q, 2.0, False)
+    D = 2.0 * _jacobian(tree, q, 1.0, True) - _jacobian(tree, q, 2.0, True)
     free = np.array([not j.driven for j in tree.joints])
     sel = np.ix_(free, free)
-    return np.asarray(M)[sel], D[sel], K[sel]
+    return M[sel], D[sel], K[sel]
