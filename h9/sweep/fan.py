@@ -30,6 +30,10 @@ from h9.sweep.points import Builder, PointResult, PointTask, builder_name, code_
 from h9.sweep.tracking import Tracks, track
 
 BLADE_FAMILIES = ("F", "L", "T", "S")
+REFINE_BUDGET = 0.25
+"""Most mid-points added per case and refinement round, as a fraction of the requested speeds (the
+most ambiguous intervals first): near-degenerate groups (the five blade modes of the H9 near each
+blade frequency) mix at every step size, and refining them would not end."""
 
 
 @dataclass
@@ -171,7 +175,8 @@ def campbell(
         for (k, s), r in zip(jobs_list, results):
             points[k][s] = r
         tracks = [_tracks([points[k][s] for s in sorted(points[k])], n_modes, follow) for k in range(len(cases))]
-        new = [[0.5 * (a + b) for a, b in tr.ambiguous_intervals() if b - a > min_step * 1.5]
+        budget = max(1, int(REFINE_BUDGET * len(requested)))
+        new = [[0.5 * (a + b) for a, b in tr.ambiguous_intervals() if b - a > min_step * 1.5][:budget]
                for tr in tracks]
         if not any(new):
             break

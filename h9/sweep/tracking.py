@@ -31,8 +31,9 @@ from h9.modes import ZERO_RAD_S, mac
 MAC_MIN = 0.7
 MARGIN = 0.3
 MAC_BREAK = 0.3
-CLUSTER_RTOL = 1e-7
-"""Eigenvalues closer than this (relative) form a degenerate cluster."""
+CLUSTER_RTOL = 1e-3
+"""Eigenvalues closer than this (relative) form a cluster matched as a subspace: the identical-blade
+modes, and the nearly equal cyclic pairs of the frozen H9 (Table 8 modes 14/15: 1.6e-5 apart)."""
 
 
 @dataclass(frozen=True)
@@ -49,9 +50,10 @@ class Tracks:
     where a watched track ended or was born"""
 
     def ambiguous_intervals(self) -> list[tuple[float, float]]:
-        """Speed intervals (Hz) whose step was ambiguous for some watched track."""
-        cols = np.flatnonzero(self.ambiguous.any(axis=0))
-        return [(float(self.speeds_hz[p - 1]), float(self.speeds_hz[p])) for p in cols if p > 0]
+        """Speed intervals (Hz) whose step was ambiguous for some watched track, most ambiguous first."""
+        count = self.ambiguous.sum(axis=0)
+        cols = [p for p in np.argsort(-count, kind="stable") if count[p] > 0 and p > 0]
+        return [(float(self.speeds_hz[p - 1]), float(self.speeds_hz[p])) for p in cols]
 
 
 def clusters(eigenvalues: np.ndarray, rtol: float = CLUSTER_RTOL) -> np.ndarray:
@@ -101,15 +103,18 @@ class Step:
 
 def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_old: np.ndarray,
           n_watch: int, forced: np.ndarray | None = None, mac_min: float = MAC_MIN, margin: float = MARGIN,
-          mac_break: float = MAC_BREAK) -> Step:
+          mac_break: float = MAC_BREAK, old_eigenvalues: np.ndarray | None = None) -> Step:
     """Assign reference shapes (previous speed) to the modes ``shapes`` of the next speed.
 
     Without ``forced`` the assignment maximises the summed MAC (Hungarian) and a match below
     ``mac_break`` ends its track; ``forced[i]`` (-1: none) imposes it instead (label following), and
     the MAC only judges it. ``watch_old[i]`` says whether reference i is among the watched (lowest
     ``n_watch``) modes; only watched matches, or matches reaching a watched mode, count as ambiguous.
+    Rivals inside the same cluster (new modes) or the same old cluster (``old_eigenvalues``) do not
+    make a match ambiguous: their basis is arbitrary.
     """
     cid = clusters(eigenvalues)
+    old_cid = clusters(old_eigenvalues) if old_eigenvalues is not None else np.arange(ref.shape[1])
     s = similarity(ref, shapes, cid)
     if forced is None:
         rows, cols = linear_sum_assignment(-s)
@@ -124,7 +129,8 @@ def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_ol
     confident = np.ones(n_ref, dtype=bool)
     for i, j, kept in zip(rows, cols, keep):
         others_row = s[i, cid != cid[j]]
-        others_col = np.delete(s[:, j], [k for k, jj in zip(rows, cols) if cid[jj] == cid[j]])
+        others_col = s[(old_cid != old_cid[i]) & ~np.isin(np.arange(len(old_cid)),
+                                                          [k for k, jj in zip(rows, cols) if cid[jj] == cid[j]]), j]
         rival = max(others_row.max(initial=0.0), others_col.max(initial=0.0))
         ok = s[i, j] >= mac_min and s[i, j] - rival >= margin
         confident[i] = ok or not (watch_old[i] or j < n_watch)
@@ -196,7 +202,7 @@ def track(eigenvalues: list[np.ndarray], shapes: list[np.ndarray], labels: list[
             where = {lab: j for j, lab in enumerate(labels[p])}
             forced = np.array([where.get(names[live[i]], -1) for i in old_modes])
         step = match(ref[:, old_modes], shapes[p], eigenvalues[p], old_modes < n_watch, n_watch, forced,
-                     mac_min, margin, mac_break)
+                     mac_min, margin, mac_break, eigenvalues[p - 1][old_modes])
         nxt = {}
         for k, i in enumerate(old_modes):
             t = live[i]
