@@ -34,18 +34,22 @@ def test_string_limit_is_legendre():
         uniform_cantilever(1.001)
 
 
-def test_stiff_hinged_fe_blade_is_the_rigid_blade():
-    """An FE blade on a flap hinge at e, 1000x stiffer: mode 1 is the rigid flap; loads match rigid_blade."""
+@pytest.mark.parametrize("delta3", [0.0, -30.0])
+def test_stiff_hinged_fe_blade_is_the_rigid_blade(delta3):
+    """An FE blade on a flap hinge at e, 1000x stiffer: mode 1 is the rigid flap, and the loads match
+    rigid_blade, the skewed hinge's pitch (from the FE torsion) matching theta_q = -tan(delta3) per flap angle."""
     cfg = config.load("blade_clamped")
     e = 0.0625
-    stiff = cfg.replace(**{"blade.flap_hinge_m": e * cfg.blade.length_m,
-                           "blade.youngs_modulus_pa": 1000 * cfg.blade.youngs_modulus_pa})
+    stiff = cfg.replace(**{"blade.flap_hinge_m": e * cfg.blade.length_m, "rotor.delta3_deg": delta3,
+                           "blade.youngs_modulus_pa": 1000 * cfg.blade.youngs_modulus_pa,
+                           "blade.shear_modulus_pa": 1000 * cfg.blade.shear_modulus_pa})
     fe = configured_blade(stiff, 6.0, 1)
-    nu = np.sqrt(1 + 1.5 * e / (1 - e))
-    assert fe.frequencies[0] == pytest.approx(nu, rel=2e-4)
     rigid = rigid_blade(fe.frequencies[0], hinge_offset=e)
+    theta_q = -np.tan(np.radians(delta3)) / (1 - e)  # rigid_blade's q is the tip deflection / R
+    if delta3 == 0.0:
+        assert fe.frequencies[0] == pytest.approx(np.sqrt(1 + 1.5 * e / (1 - e)), rel=2e-4)
     for mu in (0.0, 0.4):
-        a, b = solve(fe, 5.0, mu).derivatives(), solve(rigid, 5.0, mu).derivatives()
+        a, b = solve(fe, 5.0, mu).derivatives(), solve(rigid, 5.0, mu, theta_q).derivatives()
         for key in ("CT_theta0", "CL_theta_s", "CM_theta_c", "CM_theta0", "CL_alpha_c"):
             assert a[key] == pytest.approx(b[key], rel=2e-3, abs=1e-6), (mu, key)
 
