@@ -1,7 +1,7 @@
 """Regenerate results/mbs/: the Exudyn model against the paper's Tables 3-5, 7, 8, the GYRBLAD/SIMPACK
 disagreement of Table 8, nominal vs deformed equilibrium, and the timing of one H9 operating point.
 
-Run: ``python studies/mbs_tables.py`` (about 5 minutes on 2 cores).
+Run: ``OPENBLAS_NUM_THREADS=1 python studies/mbs_tables.py`` (about 3 minutes on 2 cores).
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ import h9.mbs.tree as tree
 from h9.config import load
 from h9.mbs.assembly import equilibrium_state, linear_system
 from h9.mbs.helicopter import helicopter_joints, mass_properties
-from h9.mbs.rotor import tension_correction
 from h9.modes import solve
 from h9.reference.paper import TABLES, paper_table
 
@@ -86,29 +85,29 @@ def helicopter_table(number: int, modes, fem=None) -> tuple[str, np.ndarray]:
     return "\n".join(lines) + "\n", rel
 
 
-def timing(cfg, speed: float, repeat: int = 3) -> dict[str, float]:
-    """Seconds per part of one operating point (best of ``repeat``)."""
-    best: dict[str, float] = {}
+def timing(cfg, speed: float, repeat: int = 3) -> dict[str, tuple[float, float]]:
+    """(wall, CPU) seconds per part of one operating point, best of ``repeat``."""
+    best: dict[str, tuple[float, float]] = {}
+    omega = 2 * np.pi * speed
     for _ in range(repeat):
-        t = [time.perf_counter()]
-        joints = helicopter_joints(cfg, 2 * np.pi * speed)
-        t.append(time.perf_counter())
+        clock = [(time.perf_counter(), time.process_time())]
+        joints = helicopter_joints(cfg, omega)
+        clock.append((time.perf_counter(), time.process_time()))
         tr = tree.build(joints)
-        t.append(time.perf_counter())
+        clock.append((time.perf_counter(), time.process_time()))
         q = equilibrium_state(tr, "nominal")
-        t.append(time.perf_counter())
-        M, D, K = tree.linearize(tr, q)
-        t.append(time.perf_counter())
-        tension_correction(cfg, 2 * np.pi * speed, joints)
-        t.append(time.perf_counter())
+        clock.append((time.perf_counter(), time.process_time()))
+        tree.linearize(tr, q)
+        clock.append((time.perf_counter(), time.process_time()))
         system = linear_system(cfg, speed)
-        t.append(time.perf_counter())
+        clock.append((time.perf_counter(), time.process_time()))
         solve(system, 60)
-        t.append(time.perf_counter())
-        parts = dict(zip(["joint table", "Exudyn build + assemble", "nominal forces", "Jacobians (2x, Richardson)",
-                          "midpoint-tension correction", "linear_system total", "60 modes (h9.modes.solve)"],
-                         np.diff(t)))
-        best = {k: min(v, best.get(k, np.inf)) for k, v in parts.items()}
+        clock.append((time.perf_counter(), time.process_time()))
+        names = ["joint table", "Exudyn build + assemble", "nominal forces", "M and Richardson K, D (4 Jacobians)",
+                 "linear_system total (all of the above + coordinate transform)", "60 modes (h9.modes.solve)"]
+        for name, (w0, c0), (w1, c1) in zip(names, clock[:-1], clock[1:]):
+            old = best.get(name, (np.inf, np.inf))
+            best[name] = (min(old[0], w1 - w0), min(old[1], c1 - c0))
     return best
 
 
@@ -193,9 +192,13 @@ def main() -> None:
     lines = ["# Timing of one H9 operating point (n = 6 Hz, 64 segments, 60 modes)", "",
              f"{linear_system(h9, 6.0).n_dof} coordinates; best of 3 runs on this machine "
              "(2 cores shared with other jobs).", "",
-             "| part | s |", "|---|---|"] + [f"| {k} | {v:.3f} |" for k, v in t.items()]
-    lines += ["", f"Total (linear_system + modes): {t['linear_system total'] + t['60 modes (h9.modes.solve)']:.2f} s "
-              "(target 2 s).", "", f"Total mass {mp.mass_kg:.1f} kg, principal inertias "
+             "| part | wall s | CPU s |", "|---|---|---|"]
+    lines += [f"| {k} | {w:.3f} | {c:.3f} |" for k, (w, c) in t.items()]
+    total = [t[k][i] for i in (0, 1) for k in list(t)[-2:]]
+    lines += ["", f"Total (linear_system + 60 modes): wall {total[0] + total[1]:.2f} s, "
+              f"CPU {total[2] + total[3]:.2f} s (target 2 s). Run with OPENBLAS_NUM_THREADS=1: on a loaded "
+              "2-core machine OpenBLAS threads spin and make small dense operations 10-25 times slower.", "",
+              f"Total mass {mp.mass_kg:.1f} kg, principal inertias "
               + ", ".join(f"{x:.3f}" for x in mp.principal_kg_m2) + " kg m^2."]
     (OUT / "timing.md").write_text("\n".join(lines) + "\n")
     print("timing written")

@@ -114,3 +114,12 @@ def test_fixed_frame_dofs_and_labels(table8_system):
     b5 = s.blade_dof[s.blade_index == 4]
     np.testing.assert_array_equal(b1, b5)
     assert s.meta["equilibrium_residual"] < 1e-6  # N or N m: the nominal state is an equilibrium
+
+
+def test_blade_coordinates_are_in_each_blades_axes(table8):
+    """The reactionless lag-hinge pair (modes 9, 10) is pure lag; no mode below 10 Hz moves the blades axially."""
+    from h9.linear import FAMILIES
+
+    s_share = table8.family_energy[:, FAMILIES.index("S")]
+    assert table8.labels[8].endswith(".L") and table8.labels[9].endswith(".L")
+    assert np.all(s_share[table8.frequency_hz < 10.0] < 1e-2)

@@ -71,7 +71,7 @@ def _blade_block(joints: list[Joint], frame: np.ndarray) -> tuple[np.ndarray, np
     twist = np.where(revolute, axes @ frame[:, 0], 0.0)
     inboard = np.arange(n)[None, :] <= carriers[:, None]
     T = np.zeros((len(carriers), 4, n))
-    T[:, :3, :] = np.einsum("ia,sja->sij", frame, dr)
+    T[:, :3, :] = np.einsum("ai,sja->sij", frame, dr)  # blade-axis components
     T[:, 3, :] = twist[None, :]
     T *= inboard[:, None, :]
     radius = joints[0].radius_m + (tips - pos[0]) @ frame[:, 0]
