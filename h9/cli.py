@@ -157,7 +157,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     opts.pop("n_modes", None)
     out = Path(args.out)
     fan = sweep.campbell(cfg, speeds, cases, n_modes=n_modes, jobs=args.jobs, scheduler=args.scheduler,
-                         cache_dir=None if args.no_cache else out / ".cache", follow=args.follow,
+                         cache_dir=None if args.no_cache else out / ".h9cache", follow=args.follow,
                          progress=not args.quiet, **opts)
     paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
     p = fan.meta["points"]
@@ -219,7 +219,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=int, default=1, help="local worker processes")
     p.add_argument("--scheduler", default=None, help="dask.distributed scheduler ADDRESS (instead of --jobs)")
     p.add_argument("--out", default="campbell", help="output directory (campbell.csv, campbell.json, PNGs)")
-    p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.cache")
+    p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.h9cache")
     p.add_argument("--follow", choices=("shape", "label"), default="shape",
                    help="a track is a continuous branch (shape, default) or one label (label)")
     p.add_argument("--operating-speed", type=float, default=6.0, help="rotor speed marked in the fans (Hz)")

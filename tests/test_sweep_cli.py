@@ -1,0 +1,37 @@
+"""``h9 campbell`` and ``h9 mode-shape`` on the command line."""
+
+from __future__ import annotations
+
+import csv
+
+from h9.cli import main
+
+
+def test_campbell_cli_writes_outputs_and_resumes(tmp_path, capsys):
+    args = ["campbell", "blade_articulated", "--speeds", "0:2:1", "--set", "rotor.pitch_deg=0,15",
+            "--n", "6", "--out", str(tmp_path), "--quiet"]
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert "6 points computed, 0 from the cache" in err
+    rows = list(csv.DictReader((tmp_path / "campbell.csv").open()))
+    assert {r["case"] for r in rows} == {"rotor.pitch_deg=0", "rotor.pitch_deg=15"}
+    assert len(rows) == 2 * 3 * 6
+    assert (tmp_path / "fan_1_frequency.png").is_file() and (tmp_path / "fan_2_damping.png").is_file()
+    assert (tmp_path / "campbell.json").is_file()
+    assert main(args) == 0
+    assert "0 points computed, 6 from the cache" in capsys.readouterr().err
+
+
+def test_campbell_cli_bad_input_is_one_line_exit_2(tmp_path, capsys):
+    for bad in (["--speeds", "2:1:1"], ["--speeds", "0:1:1", "--set", "rotor.pitch_dg=1,2"], []):
+        assert main(["campbell", "blade_articulated", "--out", str(tmp_path), *bad]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith("h9: error:") and "\n" not in err
+
+
+def test_mode_shape_cli(tmp_path, capsys):
+    assert main(["mode-shape", "blade_articulated", "--speed", "6", "--mode", "3", "--frames", "2",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out.split()
+    assert [p.rsplit(".", 1)[1] for p in out] == ["png", "gif", "glb"]
+    assert main(["mode-shape", "blade_articulated", "--mode", "999", "--out", str(tmp_path)]) == 2
