@@ -54,13 +54,20 @@ def builder_name(builder: Builder) -> str:
     return f"{func.__module__}.{func.__qualname__}({extra})"
 
 
+POINT_CODE = ("config.py", "linear.py", "modes.py", "build.py", "analysis", "structure", "mbs",
+              "sweep/points.py", "sweep/cache.py")
+"""The parts of h9 a point's result depends on (files or packages, relative to h9/)."""
+
+
 def code_fingerprint() -> str:
-    """Hash of h9's source files: results of changed code never come out of the cache."""
+    """Hash of the source of POINT_CODE: results of changed model code never come out of the cache."""
     root = Path(h9.__file__).parent
     h = hashlib.sha256(h9.__version__.encode())
-    for path in sorted(root.rglob("*.py")):
-        h.update(str(path.relative_to(root)).encode())
-        h.update(path.read_bytes())
+    for part in POINT_CODE:
+        target = root / part
+        for path in sorted(target.rglob("*.py")) if target.is_dir() else [target]:
+            h.update(str(path.relative_to(root)).encode())
+            h.update(path.read_bytes())
     return h.hexdigest()[:16]
 
 
