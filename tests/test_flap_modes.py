@@ -133,3 +133,23 @@ def test_nonrotating_modes_converge_more_slowly_fig_21():
     assert np.all(nonrot[2][high].max(axis=1) < nonrot[1][high].max(axis=1))
     for j in (2, 3):
         assert err(uniform_cantilever, j)[high].max() < nonrot[j][high].max()
+
+
+def test_root_spring_on_the_hinge():
+    """A flap-hinge spring K_beta on the (1e5 x) stiff hinged FE blade gives the rigid blade with
+    P^2 = 1 + 3e / (2(1 - e)) + K_beta / (I_hinge Omega^2), I_hinge = (1 - e)^3 I_b."""
+    cfg = config.load("blade_clamped")
+    e, spring = 0.0625, 0.2
+    stiff = cfg.replace(**{"blade.flap_hinge_m": e * cfg.blade.length_m,
+                           "blade.youngs_modulus_pa": 1e5 * cfg.blade.youngs_modulus_pa})
+    fe = configured_blade(stiff, 6.0, 1).with_root_spring(spring)
+    p = np.sqrt(1 + 1.5 * e / (1 - e) + spring / (1 - e) ** 3)
+    assert fe.frequencies[0] == pytest.approx(p, rel=3e-4)
+    rigid = rigid_blade(p, hinge_offset=e)
+    assert rigid_blade(1.0).with_root_spring(0.21).frequencies[0] == pytest.approx(1.1)
+    for mu in (0.0, 0.4):
+        a, b = solve(fe, 5.0, mu).derivatives(), solve(rigid, 5.0, mu).derivatives()
+        for key in ("CT_theta0", "CL_theta_s", "CM_theta_c", "CM_theta0"):
+            assert a[key] == pytest.approx(b[key], rel=3e-3, abs=1e-6), (mu, key)
+    with pytest.raises(ValueError, match="no flap hinge"):
+        uniform_cantilever(1.2).with_root_spring(0.1)

@@ -15,7 +15,7 @@ The shape is piecewise cubic: per segment [r_k, r_k+1] it is stored by its end v
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -41,13 +41,17 @@ class FlapModes:
     pitch_coupling: np.ndarray | None = None
     """(J,) built-in pitch per unit q_j in rad (e.g. from delta3 or modal torsion); None: zeros"""
     source: str = ""
+    hinge_angle: np.ndarray | None = None
+    """(J,) flap-hinge rotation per unit q_j in rad (where a root spring acts); None: zeros (no hinge)"""
 
     def __post_init__(self) -> None:
-        if self.pitch_coupling is None:
-            object.__setattr__(self, "pitch_coupling", np.zeros(self.n_modes))
+        for name in ("pitch_coupling", "hinge_angle"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(self.n_modes))
         n = self.n_modes
         shapes = {"hermite": (n, len(self.breakpoints) - 1, 4), "mass": (n, n), "stiffness": (n, n),
-                  "shear_mass": (n,), "moment_mass": (n,), "pitch_ratio": (n,), "pitch_coupling": (n,)}
+                  "shear_mass": (n,), "moment_mass": (n,), "pitch_ratio": (n,), "pitch_coupling": (n,),
+                  "hinge_angle": (n,)}
         for name, shape in shapes.items():
             if np.shape(getattr(self, name)) != shape:
                 raise ValueError(f"FlapModes.{name} has shape {np.shape(getattr(self, name))}, expected {shape}")
@@ -66,9 +70,23 @@ class FlapModes:
         if not 1 <= n_modes <= self.n_modes:
             raise ValueError(f"n_modes must be 1..{self.n_modes}, got {n_modes}")
         k = slice(0, n_modes)
-        return FlapModes(self.breakpoints, self.hermite[k], self.mass[k, k], self.stiffness[k, k],
-                         self.shear_mass[k], self.moment_mass[k], self.pitch_ratio[k], self.pitch_coupling[k],
-                         self.source)
+        return replace(self, hermite=self.hermite[k], mass=self.mass[k, k], stiffness=self.stiffness[k, k],
+                       shear_mass=self.shear_mass[k], moment_mass=self.moment_mass[k], pitch_ratio=self.pitch_ratio[k],
+                       pitch_coupling=self.pitch_coupling[k], hinge_angle=self.hinge_angle[k])
+
+    def with_root_spring(self, spring: float) -> FlapModes:
+        """The same blade with a flap-hinge spring K_beta added; ``spring`` = K_beta / (I_b Omega^2).
+
+        The modes stay the Ritz basis (no longer eigenmodes): stiffness += spring * h h^T with h the
+        hinge rotation per unit q. For the rigid blade on a hinge at e this raises P^2 by
+        K_beta / (I_hinge Omega^2), I_hinge = (1 - e)^3 I_b for uniform mass.
+        """
+        if not np.any(self.hinge_angle):
+            raise ValueError("these modes have no flap hinge for a root spring to act on")
+        if not spring >= 0:
+            raise ValueError(f"spring must be >= 0, got {spring:g}")
+        return replace(self, stiffness=self.stiffness + spring * np.outer(self.hinge_angle, self.hinge_angle),
+                       source=f"{self.source}, root spring K_beta / (I_b Omega^2) = {spring:g}")
 
     def shapes(self, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """phi_j(r) and phi_j'(r), each (J, len(r)); zero outside the breakpoints."""
@@ -112,7 +130,7 @@ def rigid_blade(flap_frequency: float, hinge_offset: float = 0.0) -> FlapModes:
         hermite = np.array([[[0, 1, 1, 1]]], dtype=float)
     return FlapModes(breakpoints, hermite, np.array([[mass]]), np.array([[flap_frequency**2 * mass]]),
                      np.array([shear]), np.array([moment]), np.ones(1), None,
-                     f"rigid blade, hinge at r = {e:g}, P = {flap_frequency:g}")
+                     f"rigid blade, hinge at r = {e:g}, P = {flap_frequency:g}", np.array([slope]))
 
 
 def normalised(modes: FlapModes) -> FlapModes:
@@ -130,6 +148,7 @@ def normalised(modes: FlapModes) -> FlapModes:
     norm = np.sqrt(phi**2 @ (0.5 * (b - a) * w).ravel())
     root = phi[np.arange(modes.n_modes), np.argmax(np.abs(phi) > 1e-9 * np.abs(phi).max(axis=1, keepdims=True), axis=1)]
     f = np.sign(root) / norm
-    return FlapModes(modes.breakpoints, modes.hermite * f[:, None, None], modes.mass * np.outer(f, f),
-                     modes.stiffness * np.outer(f, f), modes.shear_mass * f, modes.moment_mass * f,
-                     modes.pitch_ratio, modes.pitch_coupling * f, modes.source)
+    return replace(modes, hermite=modes.hermite * f[:, None, None], mass=modes.mass * np.outer(f, f),
+                   stiffness=modes.stiffness * np.outer(f, f), shear_mass=modes.shear_mass * f,
+                   moment_mass=modes.moment_mass * f, pitch_coupling=modes.pitch_coupling * f,
+                   hinge_angle=modes.hinge_angle * f)

@@ -249,4 +249,5 @@ def _flap_modes(vec: np.ndarray, m: np.ndarray, k: np.ndarray, system: LinearSys
         breakpoints=x / radius, hermite=hermite, mass=0.5 * (mass + mass.T),
         stiffness=0.5 * (stiffness + stiffness.T), shear_mass=radius * (vec.T @ m @ unit) / inertia,
         moment_mass=(vec.T @ m @ rigid) / inertia, pitch_ratio=ratio, pitch_coupling=coupling, source=source,
+        hinge_angle=None if hinge is None else vec[hinge[1]],
     ))
