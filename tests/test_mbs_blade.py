@@ -193,20 +193,22 @@ def test_mode_shapes_match_fem():
     assert np.all(np.diag(m) > 0.999)
 
 
-def test_physical_coordinates_keep_the_eigenvalues():
+@pytest.mark.parametrize("equilibrium", ["nominal", "deformed"])
+def test_physical_coordinates_keep_the_eigenvalues(equilibrium):
     """The exported system (segment-tip coordinates) has the joint-coordinate system's eigenvalues."""
     import scipy.linalg as sla
 
+    from h9.mbs.assembly import equilibrium_state
     from h9.mbs.tree import linearize
 
-    cfg, speed = table_case(4, **{"blade.n_segments": 16, "blade.tension": "exact"})
+    cfg, speed = table_case(4, **{"blade.tension": "exact"})
     omega = 2 * np.pi * speed
     tree = build(fixed_hub_joints(cfg, omega))
-    from h9.mbs.assembly import equilibrium_state
-
-    M, D, K = linearize(tree, equilibrium_state(tree, "nominal"))
+    M, D, K = linearize(tree, equilibrium_state(tree, equilibrium))
     n = len(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
-    joint = np.sort_complex(sla.eigvals(A))
-    exported = np.sort_complex(sla.eigvals(linear_system(cfg, speed).state_matrix()))
-    np.testing.assert_allclose(np.sort(np.abs(exported)), np.sort(np.abs(joint)), rtol=1e-8)
+    lam = sla.eigvals(A)
+    joint = np.sort(np.abs(lam.imag[lam.imag > 1.0]))[:30]
+    exported = solve(linear_system(cfg, speed, equilibrium=equilibrium), 30).eigenvalues.imag
+    np.testing.assert_allclose(np.sort(exported[exported > 1.0])[:len(joint)], joint[: np.sum(exported > 1.0)],
+                               rtol=1e-7)

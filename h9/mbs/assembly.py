@@ -77,11 +77,12 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     M, D, K = linearize(tree, q)
     K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
     p = physical(joints, free, blade_frames(cfg, joints))
-    M = p.transform(M)
+    banded = equilibrium == "nominal"
+    M = p.transform(M, banded)
     return LinearSystem(
         M=0.5 * (M + M.T),
-        D=p.transform(D),
-        K=p.transform(K),
+        D=p.transform(D, banded),
+        K=p.transform(K, banded),
         dof_labels=p.labels,
         dof_family=p.families,
         blade_index=p.blade_index,

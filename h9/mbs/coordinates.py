@@ -14,8 +14,11 @@ coordinates mean: per chain station i (segment i, from station i to its tip at `
 Every station has four joints (axial + three rotations, or a hinge in place of one rotation), so the
 map p = T q is square; it is the reference-state Jacobian of these outputs, block lower-triangular
 per blade and invertible. Its inverse is sparse (joint motions are differences of neighbouring
-segments' motions), so the transformed matrices are banded per blade; entries below round-off are
-dropped. Fixed-frame coordinates (fuselage, suspension) are unchanged.
+segments' motions), so matrices taken at the undeformed reference state become banded per blade and
+their entries below round-off are dropped. At a deformed state T (built from the undeformed
+geometry) is still a valid change of coordinates but the result is not banded: nothing is dropped
+there (dropping 1e-13 of the largest entry moved a frequency by 0.3 %). Fixed-frame coordinates
+(fuselage, suspension) are unchanged.
 """
 
 from __future__ import annotations
@@ -47,11 +50,12 @@ class Coordinates:
     blade_dof: np.ndarray
     position_m: np.ndarray
 
-    def transform(self, A: np.ndarray) -> np.ndarray:
-        """S^T A S with round-off dropped (for M, D, K)."""
+    def transform(self, A: np.ndarray, banded: bool = True) -> np.ndarray:
+        """S^T A S (for M, D, K); with ``banded`` (undeformed reference state) round-off is dropped."""
         S = self.inverse
         out = np.asarray(S.T @ (S.T @ A.T).T)
-        out[np.abs(out) < ROUND_OFF * np.max(np.abs(out))] = 0.0
+        if banded:
+            out[np.abs(out) < ROUND_OFF * np.max(np.abs(out))] = 0.0
         return out
 
 
