@@ -19,7 +19,6 @@ from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
 from h9.build import METHODS
 
-
 DEFAULT_MODES_LARGE = 60
 """Modes reported by default for systems of more than 600 DOFs (the helicopter); smaller ones: all."""
 
@@ -199,7 +198,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frame", choices=FRAMES, default="fixed",
                    help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
     p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz (default 0)")
-    p.add_argument("--n", type=int, default=None, help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
+    p.add_argument("--n", type=int, default=None,
+                   help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
     p.set_defaults(func=_cmd_modes)
 

@@ -17,7 +17,8 @@ def test_modes_json_contract(capsys):
     code, out, _ = run(capsys, "modes", "models/blade_articulated.toml", "--speed", "6", "--format", "json")
     assert code == 0
     doc = json.loads(out)
-    assert (doc["model"], doc["method"], doc["analysis"], doc["speed_hz"]) == ("blade_articulated", "fem", "frozen", 6.0)
+    header = (doc["model"], doc["method"], doc["analysis"], doc["speed_hz"])
+    assert header == ("blade_articulated", "fem", "frozen", 6.0)
     modes = doc["modes"]
     assert [m["index"] for m in modes] == list(range(1, len(modes) + 1))
     assert set(modes[0]) == {"index", "frequency_hz", "damping_ratio", "label"}
