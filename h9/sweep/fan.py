@@ -111,7 +111,7 @@ class Fan:
 
 def guard_modes(n_modes: int) -> int:
     """Extra modes computed above the ``n_modes`` shown, so tracks at the top can be followed."""
-    return max(4, n_modes // 5)
+    return max(4, n_modes // 10)
 
 
 def _tracks(points: list[PointResult], n_modes: int, follow: str) -> Tracks:
