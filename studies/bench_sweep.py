@@ -59,7 +59,8 @@ def shortcut_check(cfg: config.ModelConfig, speeds: list[float]) -> float:
     return worst
 
 
-def timed(cfg: config.ModelConfig, speeds: np.ndarray, n_modes: int, jobs: int, refine: int) -> tuple[float, float, Fan]:
+def timed(cfg: config.ModelConfig, speeds: np.ndarray, n_modes: int, jobs: int,
+          refine: int) -> tuple[float, float, Fan]:
     """Wall seconds, CPU seconds (this process and its workers) and the fan of one sweep."""
     c0, t0 = os.times(), time.perf_counter()
     fan = campbell(cfg, speeds, n_modes=n_modes, jobs=jobs, refine=refine, progress=False)
