@@ -32,7 +32,7 @@ from h9.linear import LinearSystem
 from h9.mbs.coordinates import physical
 from h9.mbs.helicopter import helicopter_joints
 from h9.mbs.rotor import blade_azimuths, blade_frames, fixed_hub_joints, tension_correction
-from h9.mbs.tree import Tree, build, linearize, simulation_settings
+from h9.mbs.tree import Tree, build, linearize, quiet, simulation_settings
 
 Equilibrium = Literal["nominal", "deformed"]
 
@@ -53,7 +53,8 @@ def equilibrium_state(tree: Tree, equilibrium: Equilibrium) -> np.ndarray:
     sim.staticSolver.newton.relativeTolerance = 1e-12
     sim.staticSolver.newton.absoluteTolerance = 1e-6
     sim.staticSolver.numberOfLoadSteps = 1
-    ok = tree.mbs.SolveStatic(sim)
+    with quiet():
+        ok = tree.mbs.SolveStatic(sim)
     if not ok:
         raise RuntimeError("static solve for the centrifugally deformed steady state failed")
     q = np.array(tree.mbs.systemData.GetODE2Coordinates(exu.ConfigurationType.Current))

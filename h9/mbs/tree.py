@@ -13,6 +13,8 @@ their rows and columns are removed from M, D, K.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -126,10 +128,11 @@ class Tree:
         sd.SetODE2Coordinates(np.zeros(self.n) if q is None else q, exu.ConfigurationType.Initial)
         solver = exu.MainSolverStatic()
         sim = simulation_settings()
-        solver.InitializeSolver(self.mbs, sim)
-        solver.ComputeODE2RHS(self.mbs)
-        f = np.array(solver.GetSystemResidual())[: self.n]
-        solver.FinalizeSolver(self.mbs, sim)
+        with quiet():
+            solver.InitializeSolver(self.mbs, sim)
+            solver.ComputeODE2RHS(self.mbs)
+            f = np.array(solver.GetSystemResidual())[: self.n]
+            solver.FinalizeSolver(self.mbs, sim)
         return f
 
     def set_parameter(self, name: str, value: np.ndarray) -> None:
@@ -182,18 +185,31 @@ def build(joints: list[Joint]) -> Tree:
     return Tree(joints, sc, mbs, node, obj)
 
 
+@contextmanager
+def quiet() -> Iterator[None]:
+    """Silence Exudyn's console output (its dense-solver warning above 1000 coordinates goes to stdout)."""
+    exu.SetWriteToConsole(False)
+    try:
+        yield
+    finally:
+        exu.SetWriteToConsole(True)
+
+
 def _jacobian(tree: Tree, q: np.ndarray, step_factor: float, velocity: bool) -> np.ndarray:
     """-d(RHS)/dq (stiffness) or -d(RHS)/dq' (damping) by Exudyn's forward differences."""
     tree.mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
     sim = simulation_settings(step_factor)
     solver = exu.MainSolverStatic()
-    solver.InitializeSolver(tree.mbs, sim)
-    if velocity:
-        solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=0.0, scalarFactor_ODE2_t=-1.0, scalarFactor_ODE1=0.0)
-    else:
-        solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=-1.0, scalarFactor_ODE2_t=0.0, scalarFactor_ODE1=0.0)
-    J = np.array(solver.GetSystemJacobian())[: tree.n, : tree.n]
-    solver.FinalizeSolver(tree.mbs, sim)
+    with quiet():
+        solver.InitializeSolver(tree.mbs, sim)
+        if velocity:
+            solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=0.0, scalarFactor_ODE2_t=-1.0,
+                                          scalarFactor_ODE1=0.0)
+        else:
+            solver.ComputeJacobianODE2RHS(tree.mbs, scalarFactor_ODE2=-1.0, scalarFactor_ODE2_t=0.0,
+                                          scalarFactor_ODE1=0.0)
+        J = np.array(solver.GetSystemJacobian())[: tree.n, : tree.n]
+        solver.FinalizeSolver(tree.mbs, sim)
     return J
 
 
@@ -201,10 +217,11 @@ def mass_matrix(tree: Tree, q: np.ndarray) -> np.ndarray:
     tree.mbs.systemData.SetODE2Coordinates(q, exu.ConfigurationType.Initial)
     sim = simulation_settings()
     solver = exu.MainSolverStatic()
-    solver.InitializeSolver(tree.mbs, sim)
-    solver.ComputeMassMatrix(tree.mbs)
-    M = np.array(solver.GetSystemMassMatrix())[: tree.n, : tree.n]
-    solver.FinalizeSolver(tree.mbs, sim)
+    with quiet():
+        solver.InitializeSolver(tree.mbs, sim)
+        solver.ComputeMassMatrix(tree.mbs)
+        M = np.array(solver.GetSystemMassMatrix())[: tree.n, : tree.n]
+        solver.FinalizeSolver(tree.mbs, sim)
     return M
 
 
