@@ -131,3 +131,11 @@ def test_blade_coordinates_are_in_each_blades_axes(table8):
     s_share = table8.family_energy[:, FAMILIES.index("S")]
     assert table8.labels[8].endswith(".L") and table8.labels[9].endswith(".L")
     assert np.all(s_share[table8.frequency_hz < 10.0] < 1e-2)
+
+
+def test_table8_rigid_body_modes_and_tail_rotor_sense(h9, table8):
+    """Modes 1-5 within 0.5 % with the tail rotor spinning about +y; about -y mode 2 drops by 13 %."""
+    ref, _ = gyrblad(8)
+    np.testing.assert_allclose(table8.frequency_hz[:5], ref[:5], rtol=5e-3)
+    reversed_spin = solve(linear_system(h9.replace(**{"tail_rotor.spin_sign": -1.0}), 6.0), 8)
+    assert reversed_spin.frequency_hz[1] < 0.9 * ref[1]

@@ -188,11 +188,12 @@ def build(joints: list[Joint]) -> Tree:
 @contextmanager
 def quiet() -> Iterator[None]:
     """Silence Exudyn's console output (its dense-solver warning above 1000 coordinates goes to stdout)."""
-    exu.SetWriteToConsole(False)
+    before = exu.config.printToConsole
+    exu.config.printToConsole = False
     try:
         yield
     finally:
-        exu.SetWriteToConsole(True)
+        exu.config.printToConsole = before
 
 
 def _jacobian(tree: Tree, q: np.ndarray, step_factor: float, velocity: bool) -> np.ndarray:
