@@ -37,6 +37,8 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "stability"
 FACTORS = {"soft": 1.0, "medium": 10.0, "stiff": 100.0}
 ANALYSES = ("frozen", "mbc")
+NOMINAL_HZ = 6.0
+"""the paper's operating point (Table 8)"""
 Bands = list[tuple[float, float]]
 GROWTH_TOL = 0.01
 """1/s: a mode counts as unstable above this growth rate (doubling in under 70 s)."""
@@ -84,8 +86,21 @@ def difference(a: Bands, b: Bands) -> Bands:
     return out
 
 
-def fmt(bands: Bands) -> str:
-    return ", ".join(f"{lo:.3f}-{hi:.3f}" for lo, hi in bands) or "none"
+def fmt(bands: Bands, peaks: list[float] | None = None) -> str:
+    """``lo-hi`` per band (Hz), with the largest growth rate (1/s) sampled inside if given."""
+    if peaks is None:
+        return ", ".join(f"{lo:.3f}-{hi:.3f}" for lo, hi in bands) or "none"
+    return ", ".join(f"{lo:.3f}-{hi:.3f} ({p:.3f})" for (lo, hi), p in zip(bands, peaks)) or "none"
+
+
+def peaks(bands: Bands, rows: list[dict], analysis: str) -> list[float]:
+    """Largest sampled max Re lambda (1/s) inside each band."""
+    out = []
+    for lo, hi in bands:
+        inside = [float(r["max_re_lambda_1_s"]) for r in rows
+                  if r["analysis"] == analysis and lo <= float(r["speed_hz"]) <= hi]
+        out.append(max(inside, default=float("nan")))
+    return out
 
 
 def study(build: Callable[[float], LinearSystem], speeds: np.ndarray, n_modes: int
@@ -155,7 +170,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--method", choices=("fem", "mbs"))
     parser.add_argument("--start", type=float, default=0.5)
-    parser.add_argument("--stop", type=float, default=8.0)
+    parser.add_argument("--stop", type=float, default=10.0)
     parser.add_argument("--step", type=float, default=0.25)
     parser.add_argument("--n", type=int, default=80, help="lowest modes considered per analysis")
     parser.add_argument("--floquet-cost", action="store_true", help="only write floquet_cost.md")
@@ -177,7 +192,7 @@ def main() -> None:
         variance = mbc.time_variance(probe, probe.at_azimuth(probe.blade_azimuths_rad[0] + 0.9))
         rows, bands = study(lambda s, cfg=cfg: linear_system(cfg, s, method), speeds, args.n)
         all_rows += [{"suspension": name, **r} for r in rows]
-        summary.append((name, factor, bands, variance))
+        summary.append((name, factor, bands, variance, {a: peaks(bands[a], rows, a) for a in ANALYSES}))
         for a, style in zip(ANALYSES, ("o-", ".-")):
             g = [float(r["max_re_lambda_1_s"]) for r in rows if r["analysis"] == a]
             ax.plot(speeds, g, style, ms=4, lw=1, label=f"{a}: unstable {fmt(bands[a])} Hz")
@@ -201,12 +216,18 @@ def main() -> None:
           f"{GROWTH_TOL} 1/s among the modes above {FREE_BODY_HZ} Hz (the free-body modes below carry "
           "numerical damping of either sign; weaker growth is reported in the CSV but not counted).", "",
           "| suspension | f_s | frozen unstable (Hz) | exact unstable (Hz) | frozen only (false alarm) | "
-          "exact only (missed by frozen) | MBC time variance |", "|---|---|---|---|---|---|---|"]
-    for name, factor, bands, variance in summary:
+          f"exact only (missed by frozen) | least stable at {NOMINAL_HZ:g} Hz: frozen | exact | MBC time variance |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for name, factor, bands, variance, peak in summary:
         frozen, exact = bands["frozen"], bands["mbc"]
-        md.append(f"| {name} | {factor:g} | {fmt(frozen)} | {fmt(exact)} | {fmt(difference(frozen, exact))} | "
-                  f"{fmt(difference(exact, frozen))} | {variance:.1e} |")
-    md += ["", f"Per-speed least-stable modes: frozen_vs_exact.csv. Run time {time.perf_counter() - t0:.0f} s.", ""]
+        at = {r["analysis"]: f"{float(r['frequency_hz']):.3f} Hz, zeta {float(r['damping_ratio']):+.4f}"
+              for r in all_rows if r["suspension"] == name and abs(float(r["speed_hz"]) - NOMINAL_HZ) < 1e-9}
+        md.append(f"| {name} | {factor:g} | {fmt(frozen, peak['frozen'])} | {fmt(exact, peak['mbc'])} | "
+                  f"{fmt(difference(frozen, exact))} | "
+                  f"{fmt(difference(exact, frozen))} | {at.get('frozen', '-')} | {at.get('mbc', '-')} | "
+                  f"{variance:.1e} |")
+    md += ["", "In brackets: the largest growth rate max Re lambda (1/s) sampled inside the band. "
+           f"Per-speed least-stable modes: frozen_vs_exact.csv. Run time {time.perf_counter() - t0:.0f} s.", ""]
     (OUT / "frozen_vs_exact.md").write_text("\n".join(md))
     print("\n".join(md))
 
