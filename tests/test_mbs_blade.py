@@ -56,18 +56,18 @@ def test_gyrblad_within_0p1_percent_up_to_100_hz(blade_tables, number):
 
 @pytest.mark.parametrize("number", [3, 4, 5])
 def test_gyrblad_within_0p3_percent_except_high_torsion(blade_tables, number):
-    """Every mode within 0.3 %; the torsion modes above 100 Hz are checked separately (known gap)."""
+    """Every mode within 0.3 %; Table 3's torsion modes above 100 Hz are checked separately (known gap)."""
     rows, modes = blade_tables[number]
     assert len(paired(rows, modes)) == len([r for r in rows if r.freq_hz["fem"] > 0])
     for r, f, _, _ in paired(rows, modes):
-        if r.mode.endswith(".T") and r.freq_hz["fem"] > 100.0:
+        if number == 3 and r.mode.endswith(".T") and r.freq_hz["fem"] > 100.0:
             continue
         assert f == pytest.approx(r.freq_hz["fem"], rel=3e-3), r.mode
 
 
-@pytest.mark.xfail(strict=True, reason="GYRBLAD's 32 linear torsion elements are ~0.35 % high on Table 3's "
-                   "3.T (238.6 Hz) and ~0.3 % on Table 5's 3.T; the chain is close to the converged beam there")
-@pytest.mark.parametrize("number", [3, 5])
+@pytest.mark.xfail(strict=True, reason="Table 3's 3.T (238.60 Hz): GYRBLAD's 32 linear torsion elements are "
+                   "0.30 % above the converged beam (237.89 Hz); the 64-segment chain is 0.008 % below it: -0.306 %")
+@pytest.mark.parametrize("number", [3])
 def test_high_torsion_within_0p3_percent(blade_tables, number):
     rows, modes = blade_tables[number]
     for r, f, _, _ in paired(rows, modes):
@@ -212,7 +212,10 @@ def test_physical_coordinates_keep_the_eigenvalues(equilibrium):
     cfg, speed = table_case(4, **{"blade.tension": "exact"})
     omega = 2 * np.pi * speed
     tree = build(fixed_hub_joints(cfg, omega))
+    from h9.mbs.rotor import stiffness_corrections
+
     M, D, K = linearize(tree, equilibrium_state(tree, equilibrium))
+    K = K + stiffness_corrections(cfg, omega, tree.joints)[1:, 1:]  # without the driven hub
     n = len(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
     lam = sla.eigvals(A)
@@ -220,3 +223,20 @@ def test_physical_coordinates_keep_the_eigenvalues(equilibrium):
     exported = solve(linear_system(cfg, speed, equilibrium=equilibrium), 30).eigenvalues.imag
     np.testing.assert_allclose(np.sort(exported[exported > 1.0])[:len(joint)], joint[: np.sum(exported > 1.0)],
                                rtol=1e-7)
+
+
+def test_torsion_and_axial_against_analytic_bar():
+    """Clamped uniform blade at rest: torsion (2n-1)/(4L) sqrt(GJ / rho I_p); axial (2n-1)/(4L) sqrt(E / rho).
+
+    The torsion correction makes the lumped chain fourth-order: 3 torsion modes within 2e-5 at 64 segments
+    (without it: -0.06 % on the third); the axial chain keeps its second-order lumped error (1e-4).
+    """
+    cfg, _ = table_case(5)
+    b = cfg.blade
+    modes = solve(linear_system(cfg, 0.0), 40)
+    ip = b.inertia_flap_m4 + b.inertia_lag_m4
+    c_t = np.sqrt(b.shear_modulus_pa * b.torsion_constant_m4 / (b.density_kg_m3 * ip))
+    tors = modes.frequency_hz[[lab.endswith(".T") for lab in modes.labels]][:3]
+    np.testing.assert_allclose(tors, [(2 * n - 1) / (4 * b.length_m) * c_t for n in (1, 2, 3)], rtol=2e-5)
+    axial = modes.frequency_hz[[lab.endswith(".S") for lab in modes.labels]][0]
+    assert axial == pytest.approx(np.sqrt(b.youngs_modulus_pa / b.density_kg_m3) / (4 * b.length_m), rel=1e-4)

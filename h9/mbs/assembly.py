@@ -16,8 +16,9 @@ The reference state is the undeformed rotor turning at Omega = 2 pi speed_hz. Tw
 * ``"deformed"``: no nominal forces; a static solve (velocity terms included) finds the
   centrifugally stretched and untwisted steady state, and the system is linearized there.
 
-The frozen matrices are Exudyn's numerical Jacobian (settings in :mod:`h9.mbs.tree`); GYRBLAD's
-element-wise tension (``blade.tension = "midpoint"``) is added as a constant correction.
+The frozen matrices are Exudyn's numerical Jacobian (settings in :mod:`h9.mbs.tree`) plus two constant
+corrections (:func:`h9.mbs.rotor.stiffness_corrections`): GYRBLAD's element-wise tension when
+``blade.tension = "midpoint"``, and the fourth-order torsion term of the chain.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from h9.config import ModelConfig
 from h9.linear import LinearSystem
 from h9.mbs.coordinates import physical
 from h9.mbs.helicopter import helicopter_joints
-from h9.mbs.rotor import blade_azimuths, blade_frames, fixed_hub_joints, tension_correction
+from h9.mbs.rotor import blade_azimuths, blade_frames, fixed_hub_joints, stiffness_corrections
 from h9.mbs.tree import Tree, build, linearize, quiet, simulation_settings
 
 Equilibrium = Literal["nominal", "deformed"]
@@ -76,7 +77,7 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     free = [i for i, j in enumerate(joints) if not j.driven]
     residual = float(np.max(np.abs(tree.residual(q)[free])))
     M, D, K = linearize(tree, q)
-    K = K + tension_correction(cfg, omega, joints)[np.ix_(free, free)]
+    K = K + stiffness_corrections(cfg, omega, joints)[np.ix_(free, free)]
     p = physical(joints, free, blade_frames(cfg, joints))
     banded = equilibrium == "nominal"
     M = p.transform(M, banded)

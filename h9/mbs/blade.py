@@ -17,7 +17,8 @@ Each segment is a rigid body with the blade's mass per length and the section's 
 the propeller moment and the centrifugal stiffening therefore come from the segments' inertia,
 and the chain's geometric stiffness is that of the exact tension. The trapeze effect is in the
 torsion springs. For ``tension = "midpoint"`` the element-wise GYRBLAD tension is reproduced by
-the constant geometric-stiffness correction :func:`tension_correction`.
+the constant geometric-stiffness correction :func:`tension_correction`; the lumped polar inertia's
+second-order error is cancelled by :func:`torsion_correction`.
 """
 
 from __future__ import annotations
@@ -237,4 +238,23 @@ def tension_correction(blade: BladeConfig, omega: float, joints: list[Joint], fr
                 hi,
             )
             dK += dn * (np.outer(gv, gv) + np.outer(gw, gw))
+    return dK
+
+
+def torsion_correction(joints: list[Joint]) -> np.ndarray:
+    """Fourth-order correction of the chain's torsion (blade joints x blade joints, N m/rad).
+
+    Segments carry their polar inertia lumped, so the twist waves of a uniform chain are slow by
+    (beta h)^2 / 24. The continuous correction (h^2/24) int T'^2 / GJ dx, T the torque, becomes
+    (1/2) sum (T_{i+1} - T_i)^2 / (12 k) between consecutive torsion joints (T_i = k_i theta_i, 1/k the
+    mean of the two flexibilities); it cancels that term and, written in torques, adds nothing where
+    the stiffness jumps (the 100x stiff root).
+    """
+    n = len(joints)
+    dK = np.zeros((n, n))
+    tors = [i for i, j in enumerate(joints) if j.label.endswith(".rx")]
+    for a, b in zip(tors[:-1], tors[1:]):
+        ka, kb = joints[a].stiffness, joints[b].stiffness
+        g = np.array([ka, -kb])
+        dK[np.ix_([a, b], [a, b])] += 0.5 * (1.0 / ka + 1.0 / kb) / 12.0 * np.outer(g, g)
     return dK

@@ -1,4 +1,4 @@
-"""The main rotor: blades at their azimuths on a hub link, and the midpoint-tension correction."""
+"""The main rotor: blades at their azimuths on a hub link, and the chain's constant stiffness corrections."""
 
 from __future__ import annotations
 
@@ -37,12 +37,14 @@ def blade_frames(cfg: ModelConfig, joints: list[Joint]) -> dict[int, np.ndarray]
     return frames
 
 
-def tension_correction(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
-    """Midpoint-tension stiffness correction over all joints (zero for tension = 'exact')."""
+def stiffness_corrections(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
+    """Constant stiffness added to the Jacobian (all joints): midpoint tension (if chosen) and torsion order."""
     n = len(joints)
     dK = np.zeros((n, n))
     blades = np.array([j.blade for j in joints])
     for k, frame in blade_frames(cfg, joints).items():
         idx = np.flatnonzero(blades == k)
-        dK[np.ix_(idx, idx)] = blade_chain.tension_correction(cfg.blade, omega, [joints[i] for i in idx], frame)
+        blade = [joints[i] for i in idx]
+        dK[np.ix_(idx, idx)] = (blade_chain.tension_correction(cfg.blade, omega, blade, frame)
+                                + blade_chain.torsion_correction(blade))
     return dK
