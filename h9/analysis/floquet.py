@@ -15,8 +15,8 @@ kinetic energy decides, lambda + i h Omega. The coordinates in which that is jud
 
 Cost: one step costs three evaluations of A and an exponential of the 2n x 2n state matrix, and some
 hundred to a thousand steps are needed per revolution (more with stiff modes). Measured on the H9
-(results/stability/floquet_cost.md): ~0.02 s per step at 150 states, growing as states^3, so a full
-H9 (2000 states) would take hours. :func:`analyse` refuses systems above MAX_STATES; reduce them
+(results/stability/floquet_cost.md): 0.005-0.01 s per step at 144 states, 0.016 s at 224, 6.6 s at
+the full H9's 1964 states (two hours for 1024 steps). :func:`analyse` refuses systems above MAX_STATES; reduce them
 first with :func:`h9.analysis.reduction.reduce`.
 """
 
