@@ -18,7 +18,11 @@ The reference state is the undeformed rotor turning at Omega = 2 pi speed_hz. Tw
 
 The frozen matrices are Exudyn's numerical Jacobian (settings in :mod:`h9.mbs.tree`) plus two constant
 corrections (:func:`h9.mbs.rotor.stiffness_corrections`): GYRBLAD's element-wise tension when
-``blade.tension = "midpoint"``, and the fourth-order torsion term of the chain.
+``blade.tension = "midpoint"``, and the fourth-order torsion term of the chain. They are exported
+in the physical coordinates of :mod:`h9.mbs.coordinates` (segment-tip u, v, w and twist per blade
+station; ``fus.*`` and ``susp.*`` for the fixed frame); the driven hub (blade models) and the
+tail-rotor spin are prescribed motions and not coordinates. ``meta["coordinates"]`` holds the
+linearization state in those coordinates (zero for "nominal").
 """
 
 from __future__ import annotations
