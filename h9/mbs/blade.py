@@ -1,17 +1,19 @@
 """The elastic blade as a chain of rigid segments joined by elastic joints (kinematic-tree joints).
 
-Stations: a uniform grid of ``n_segments`` segments from the rotation axis, plus the hinge and
-pitch-bearing positions when they fall between grid points. Every station carries, in order,
+Stations: a uniform grid of ``n_segments`` segments (starting at x = 0 for hinged blades,
+CLAMP_OFFSET segments out for blades clamped at the axis), plus the hinge and pitch-bearing
+positions when they fall between grid points. Every station has four joints, in order:
 
 * the flap hinge (free, axis (sin d3, cos d3, 0) in the rotor plane) or the lag hinge (free,
   about the rotor axis) when one sits there;
-* an elastic set: axial (prismatic x), torsion (revolute x), flap (revolute about the section's
-  chord axis y) and lag (revolute about the section's thickness axis z). Each spring is the
-  inverse of the flexibility integral over the station's cell (half-way to the neighbouring
-  stations; the root cell starts at x = 0, the last one ends half a segment inside the tip), which
-  makes the chain converge at second order at the boundaries and at fourth order inside. At the
-  pitch bearing the bending pair is split: the inboard half-cell in the unpitched axes, the
-  outboard half-cell in the axes turned by alpha0.
+* axial (prismatic x) and elastic rotations: torsion, flap (about the section's chord axis y) and
+  lag (about its thickness axis z). Each spring is the inverse of the flexibility integral over
+  the station's cell (half-way to the neighbouring stations; the root cell starts at x = 0, the
+  last one ends half a segment inside the tip); bending uses EI - N h^2/12 (see
+  :func:`h9.mbs.section.compliances`), which keeps the uniform chain fourth-order accurate. The
+  rotations are the principal axes of the cell's flexibility: at the pitch bearing the inboard
+  (unpitched) and outboard (pitched) half-cells are added; at a hinge only moments normal to the
+  hinge axis are carried, so the flexibility is projected on that plane (two elastic rotations).
 
 Each segment is a rigid body with the blade's mass per length and the section's rotary inertias;
 the propeller moment and the centrifugal stiffening therefore come from the segments' inertia,
