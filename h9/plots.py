@@ -70,7 +70,12 @@ def mark_operating(ax: plt.Axes, operating_hz: float | None) -> None:
         ax.text(operating_hz, ax.get_ylim()[1], " operating", fontsize=7, va="top", ha="left")
 
 
-def shade_unstable(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray, tol: float = 1e-6) -> None:
+UNSTABLE_TOL = 1e-3
+"""Damping ratio below -UNSTABLE_TOL counts as unstable in the shading. The frozen H9's eigen-solutions
+carry numerical damping of order 1e-5 even at rest, so a tighter threshold would shade everything."""
+
+
+def shade_unstable(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray, tol: float = UNSTABLE_TOL) -> None:
     """Grey bands over the speed ranges where some track has damping ratio below ``-tol``."""
     unstable = np.nanmin(np.where(np.isnan(damping), np.inf, damping), axis=0) < -tol
     start = None

@@ -36,7 +36,8 @@ def main() -> None:
     f = fem.cases[0].values("frequency_hz")
     plots.damping_axes(bottom, fem.cases[0].speeds_hz,
                        np.where((f <= FMAX) & (f > 0.5), fem.cases[0].values("damping_ratio"), np.nan),
-                       operating_hz=6.0, title="damping of the modes between 0.5 and 60 Hz (unstable: shaded)")
+                       operating_hz=6.0,
+                       title="damping of the modes between 0.5 and 60 Hz (shaded: some ζ < −0.001 in the FEM fan)")
     plots.save(fig, out / "fig18.png")
     print("FEM:", summary(fem))
     print("MBS:", summary(mbs))
