@@ -153,7 +153,7 @@ def test_elastic_fem_blades_on_a_fixed_hub_reduced() -> None:
     base = config.load(Path(__file__).resolve().parents[1] / "models" / "blade_articulated.toml")
     sys = linear_system(base.replace(**{"rotor.n_blades": 3}), 6.0)
     red = reduce(sys, 8)
-    assert red.n_dof < 3 * 16 and red.at_azimuth is not None
+    assert red.n_dof <= 3 * 16 < sys.n_dof and red.at_azimuth is not None  # at most 2 x 8 per blade
     frozen = analyse(red, "frozen").eigenvalues
     np.testing.assert_allclose(frozen[:24], analyse(sys, "frozen", 24).eigenvalues, rtol=1e-8)
     for analysis in ("mbc", "floquet"):

@@ -28,6 +28,7 @@ from typing import Literal
 
 import numpy as np
 import scipy.linalg as sla
+from threadpoolctl import threadpool_limits
 
 from h9.analysis import mbc
 from h9.analysis.periodic import PeriodicSystem
@@ -89,11 +90,13 @@ def monodromy(periodic: PeriodicSystem, n_steps: int | None = None, n_samples: i
     phi = np.eye(2 * n)
     samples = np.empty((n_samples, n, 2 * n))
     every = n_steps // n_samples
-    for step in range(n_steps):
-        if step % every == 0:
-            samples[step // every] = phi[:n]
-        A1, A2, A3 = (periodic.state_matrix(psi0 + w * h * (step + c)) for c in _GAUSS)
-        phi = magnus6_step(A1, A2, A3, h) @ phi
+    # many small dense products: BLAS threads cost more than they give (10x slower measured on 2 busy cores)
+    with threadpool_limits(limits=1, user_api="blas"):
+        for step in range(n_steps):
+            if step % every == 0:
+                samples[step // every] = phi[:n]
+            A1, A2, A3 = (periodic.state_matrix(psi0 + w * h * (step + c)) for c in _GAUSS)
+            phi = magnus6_step(A1, A2, A3, h) @ phi
     return Monodromy(phi, samples, T)
 
 
