@@ -97,8 +97,8 @@ def simulate(cfg: ModelConfig, speed_hz: float, q0: np.ndarray, v0: np.ndarray, 
     settings.timeIntegration.newton.relativeTolerance = 1e-12
     settings.timeIntegration.newton.absoluteTolerance = 1e-14
     settings.timeIntegration.verboseMode = 0
-    settings.solutionSettings.writeSolutionToFile = False
-    settings.solutionSettings.sensorsWritePeriod = step_s
+    settings.solution.file.write = False
+    settings.solution.sensors.writePeriod = step_s
     exu.SolveDynamic(mbs, settings)
 
     data = mbs.GetSensorStoredData(sensor)
