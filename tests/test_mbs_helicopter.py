@@ -139,3 +139,19 @@ def test_table8_rigid_body_modes_and_tail_rotor_sense(h9, table8):
     np.testing.assert_allclose(table8.frequency_hz[:5], ref[:5], rtol=5e-3)
     reversed_spin = solve(linear_system(h9.replace(**{"tail_rotor.spin_sign": -1.0}), 6.0), 8)
     assert reversed_spin.frequency_hz[1] < 0.9 * ref[1]
+
+
+@pytest.mark.parametrize("name", ["blade_articulated", "h9"])
+def test_matrices_exactly_quadratic_in_speed(name):
+    """K = K0 + Omega^2 K2, D = Omega G, M constant (what the sweep's quadratic shortcut needs): a fit
+    through 0, 4 and 8 Hz predicts 2.5 Hz to 1e-9 of the largest entry."""
+    cfg = load(name)
+    speeds = (0.0, 4.0, 8.0)
+    systems = [linear_system(cfg, s) for s in speeds]
+    check = linear_system(cfg, 2.5)
+    w, w_check = 2 * np.pi * np.array(speeds), 2 * np.pi * 2.5
+    coeff = np.linalg.solve(np.vander(w, 3, increasing=True).T, np.array([1.0, w_check, w_check**2]))
+    for name_ in ("M", "D", "K"):
+        fit = sum(c * getattr(s, name_) for c, s in zip(coeff, systems))
+        exact = getattr(check, name_)
+        assert np.max(np.abs(fit - exact)) <= 1e-9 * np.max(np.abs(exact))

@@ -9,8 +9,8 @@ positions when they fall between grid points. Every station has four joints, in 
 * axial (prismatic x) and elastic rotations: torsion, flap (about the section's chord axis y) and
   lag (about its thickness axis z). Each spring is the inverse of the flexibility integral over
   the station's cell (half-way to the neighbouring stations; the root cell starts at x = 0, the
-  last one ends half a segment inside the tip); bending uses EI - N h^2/12 (see
-  :func:`h9.mbs.section.compliances`), which keeps the uniform chain fourth-order accurate. The
+  last one ends half a segment inside the tip), plus the tension terms of
+  :func:`h9.mbs.section.tension_stiffness` (trapeze; -N h^2/12 in bending for fourth order). The
   rotations are the principal axes of the cell's flexibility: at the pitch bearing the inboard
   (unpitched) and outboard (pitched) half-cells are added; at a hinge only moments normal to the
   hinge axis are carried, so the flexibility is projected on that plane (two elastic rotations).
@@ -159,16 +159,17 @@ def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple
             axis = rot_pitch.T @ axis if outboard else axis  # section axes
             add(label, family, "R", "x", x, _frame_with_x(frame @ axis))
         if np.isclose(x, bearing):
-            ci = section.compliances(blade, omega, a, x, blade.tension, b - a)
-            co = section.compliances(blade, omega, x, b, blade.tension, b - a)
+            ci, co = section.compliances(blade, a, x), section.compliances(blade, x, b)
             C = rot_pitch.T @ _rotation_compliance(ci) @ rot_pitch + _rotation_compliance(co)
             cu = ci["u"] + co["u"]
         else:
-            c = section.compliances(blade, omega, a, b, blade.tension, b - a)
+            c = section.compliances(blade, a, b)
             C, cu = _rotation_compliance(c), c["u"]
+        k_tension = section.tension_stiffness(blade, omega, a, b, blade.tension)
         add(f"s{i}.u", "S", "P", "x", x, frame, 1.0 / cu)
         for name, direction, k_rot in _elastic_rotations(C, None if hinge is None else axis):
-            add(f"s{i}.{name}", _FAMILY[name], "R", "x", x, _frame_with_x(frame @ direction), k_rot)
+            k = k_rot + direction @ k_tension @ direction
+            add(f"s{i}.{name}", _FAMILY[name], "R", "x", x, _frame_with_x(frame @ direction), k)
         seg = joints[-1]
         length = ends[i] - x
         seg.mass = blade.mass_per_length_kg_m * length
@@ -243,15 +244,16 @@ def tension_correction(blade: BladeConfig, omega: float, joints: list[Joint], fr
     return dK
 
 
-def torsion_correction(joints: list[Joint]) -> np.ndarray:
+def torsion_correction(blade: BladeConfig, rotor: RotorConfig) -> np.ndarray:
     """Fourth-order correction of the chain's torsion (blade joints x blade joints, N m/rad).
 
     Segments carry their polar inertia lumped, so the twist waves of a uniform chain are slow by
     (beta h)^2 / 24. The continuous correction (h^2/24) int T'^2 / GJ dx, T the torque, becomes
-    (1/2) sum (T_{i+1} - T_i)^2 / (12 k) between consecutive torsion joints (T_i = k_i theta_i, 1/k the
-    mean of the two flexibilities); it cancels that term and, written in torques, adds nothing where
-    the stiffness jumps (the 100x stiff root).
+    (1/2) sum (T_{i+1} - T_i)^2 / (12 k) between consecutive torsion joints (T_i = k_i theta_i, k the
+    elastic springs, 1/k the mean of the two flexibilities); it cancels that term and, written in
+    torques, adds nothing where the stiffness jumps (the 100x stiff root). Independent of the speed.
     """
+    joints, _ = _layout(blade, rotor, 0.0)
     n = len(joints)
     dK = np.zeros((n, n))
     tors = [i for i, j in enumerate(joints) if j.label.endswith(".rx")]

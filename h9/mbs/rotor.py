@@ -46,5 +46,5 @@ def stiffness_corrections(cfg: ModelConfig, omega: float, joints: list[Joint]) -
         idx = np.flatnonzero(blades == k)
         blade = [joints[i] for i in idx]
         dK[np.ix_(idx, idx)] = (blade_chain.tension_correction(cfg.blade, omega, blade, frame)
-                                + blade_chain.torsion_correction(blade))
+                                + blade_chain.torsion_correction(cfg.blade, cfg.rotor))
     return dK

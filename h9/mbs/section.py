@@ -47,29 +47,28 @@ def integrate(blade: BladeConfig, f, a: float, b: float) -> float:
     return total
 
 
-def compliances(
-    blade: BladeConfig, omega: float, a: float, b: float, model: str, segment_m: float = 0.0
-) -> dict[str, float]:
-    """Flexibility integrals over [a, b]: axial dx/EA, torsion dx/(GJ + N I_p/A), flap and lag dx/(EI - N h^2/12).
-
-    The torsion stiffness includes the trapeze effect N (I_flap + I_lag) / A. The bending stiffness
-    of a chain of rigid segments of length h = ``segment_m`` is reduced by N h^2 / 12: the chain's
-    piecewise-constant slopes overestimate the tension stiffness by that much at second order
-    (modified-equation analysis of the uniform chain), so the correction keeps the chain fourth-order
-    accurate inside the blade, where the segments' distributed mass already is.
-    """
+def compliances(blade: BladeConfig, a: float, b: float) -> dict[str, float]:
+    """Elastic flexibility integrals over [a, b]: axial dx/EA, torsion dx/GJ, flap and lag dx/EI."""
     E, G = blade.youngs_modulus_pa, blade.shear_modulus_pa
     A, Iy, Iz, J = blade.area_m2, blade.inertia_flap_m4, blade.inertia_lag_m4, blade.torsion_constant_m4
-
-    def torsion(x):
-        return 1.0 / (G * J * root_factor(blade, x) + tension(blade, omega, x, model) * (Iy + Iz) / A)
-
-    def chain(x):
-        return tension(blade, omega, x, model) * segment_m**2 / 12.0
-
     return {
         "u": integrate(blade, lambda x: 1.0 / (E * A * root_factor(blade, x)), a, b),
-        "rx": integrate(blade, torsion, a, b),
-        "ry": integrate(blade, lambda x: 1.0 / (E * Iy * root_factor(blade, x) - chain(x)), a, b),
-        "rz": integrate(blade, lambda x: 1.0 / (E * Iz * root_factor(blade, x) - chain(x)), a, b),
+        "rx": integrate(blade, lambda x: 1.0 / (G * J * root_factor(blade, x)), a, b),
+        "ry": integrate(blade, lambda x: 1.0 / (E * Iy * root_factor(blade, x)), a, b),
+        "rz": integrate(blade, lambda x: 1.0 / (E * Iz * root_factor(blade, x)), a, b),
     }
+
+
+def tension_stiffness(blade: BladeConfig, omega: float, a: float, b: float, model: str) -> np.ndarray:
+    """Tension-proportional rotational stiffness (3x3, section axes torsion/flap/lag, N m/rad) of the cell [a, b].
+
+    Torsion: the trapeze effect N (I_flap + I_lag) / A. Bending: -N h^2 / 12 with h = b - a: the
+    chain's piecewise-constant slopes overestimate the tension stiffness by that much at second
+    order (modified-equation analysis of the uniform chain); removing it keeps the chain
+    fourth-order accurate, as the segments' distributed mass already is. Both are the cell integral
+    of N over the cell length squared, so the springs stay exactly linear in N, i.e. in Omega^2.
+    """
+    h = b - a
+    n = integrate(blade, lambda x: tension(blade, omega, x, model), a, b) / h**2
+    ip_a = (blade.inertia_flap_m4 + blade.inertia_lag_m4) / blade.area_m2
+    return n * np.diag([ip_a, -(h**2) / 12.0, -(h**2) / 12.0])

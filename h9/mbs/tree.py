@@ -32,6 +32,10 @@ error. Measured on the H9 (32 segments, 40 modes): with steps of 1e-5 m or rad t
 agree with those for 3e-5 to 4e-8 relative (free-body modes included; 5e-7 against 1e-6, where
 round-off starts to show), and turning the rotor by 36 deg changes none by more than 6e-8. A
 single forward difference with the best step is ~3e-6 off on the free-body modes."""
+VELOCITY_STEP_FACTOR = 1e5
+"""Velocity steps are this many times larger (1 rad/s, or 100 |q'|): the generalized forces are
+exactly quadratic in the velocities, so Richardson's 2 J(e) - J(2 e) is exact for any step and a
+large one only cuts round-off (factor 1: D ~1e-5 off its exact proportionality to Omega; 1e5: 1e-10)."""
 THREADS = 1
 """Exudyn threads for the Jacobians."""
 MINIMUM_COORDINATE = 1e-2
@@ -229,12 +233,13 @@ def mass_matrix(tree: Tree, q: np.ndarray) -> np.ndarray:
 def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """M, D, K of the free (non-driven) coordinates at coordinates q (default 0) and the reference speeds.
 
-    K and D: Richardson extrapolation 2 J(e) - J(2 e) of Exudyn's forward differences.
+    K and D: Richardson extrapolation 2 J(e) - J(2 e) of Exudyn's forward differences (D with
+    VELOCITY_STEP_FACTOR times the step).
     """
     q = np.zeros(tree.n) if q is None else q
     M = mass_matrix(tree, q)
     K = 2.0 * _jacobian(tree, q, 1.0, False) - _jacobian(tree, q, 2.0, False)
-    D = 2.0 * _jacobian(tree, q, 1.0, True) - _jacobian(tree, q, 2.0, True)
+    D = 2.0 * _jacobian(tree, q, VELOCITY_STEP_FACTOR, True) - _jacobian(tree, q, 2.0 * VELOCITY_STEP_FACTOR, True)
     free = np.array([not j.driven for j in tree.joints])
     sel = np.ix_(free, free)
     return M[sel], D[sel], K[sel]
