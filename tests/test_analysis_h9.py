@@ -60,3 +60,19 @@ def test_exact_and_frozen_h9_differ_as_established(h9: LinearSystem) -> None:
     assert frozen[0][1] == pytest.approx(-0.0182, abs=0.002)
     assert [round(f, 1) for f, _ in exact] == [3.1]
     assert exact[0][1] == pytest.approx(-0.06, abs=0.01)
+
+
+def test_reactionless_modes_are_the_same_in_frozen_and_exact() -> None:
+    """Reactionless blade modes (the identical pairs of Table 8: cyclic m >= 2 of five blades) exert no
+    net force on the hub, so the exact analysis, shifted into the rotating frame, must give the frozen
+    values for them (measured: within 1e-7); the collective and cyclic-1 modes are where the two differ."""
+    system = _h9("fem")
+    frozen = analyse(system, "frozen", 40).eigenvalues
+    exact = analyse(system, "mbc", 60, frame="rotating").eigenvalues
+    pairs = [frozen[i] for i in range(len(frozen) - 1)
+             if abs(frozen[i + 1] - frozen[i]) < 1e-6 * abs(frozen[i]) and abs(frozen[i]) > 1.0]
+    assert len(pairs) >= 6
+    for lam in pairs:
+        assert np.min(np.abs(exact - lam)) < 1e-6 * abs(lam)  # the eigen-solutions' accuracy (~1e-7)
+    # not vacuous: some frozen modes have no exact counterpart within 0.1 %
+    assert max(np.min(np.abs(exact - lam)) / abs(lam) for lam in frozen[10:40]) > 1e-3
