@@ -26,9 +26,9 @@ from h9.modes import Modes, family_energy, label_modes, solve
 
 Frame = Literal["fixed", "rotating"]
 TIME_VARIANCE_TOL = 1e-4
-"""Largest relative change of M_z, D_z, K_z between two azimuths accepted as time-invariant. Analytic
-models give ~1e-15; the Exudyn H9's finite-difference D varies by ~1e-5 between blades; a blade with a
-1% different lag damper on the ground-resonance model gives 2e-4."""
+"""Largest relative change of M_z, D_z, K_z between two azimuths accepted as time-invariant. The
+ground-resonance model gives 1e-15, both H9 sides 1e-12; finite-difference noise can give more (an
+earlier Exudyn H9: 2e-6); a blade with a 1% different lag damper on the ground-resonance model: 2e-4."""
 
 
 def harmonics(n_blades: int) -> list[tuple[str, int]]:

@@ -57,8 +57,8 @@ class PeriodicSystem:
     def from_system(cls, system: LinearSystem, tol: float = 1e-6, max_harmonics: int = 16) -> PeriodicSystem:
         """Fit the series to ``system.at_azimuth`` (see module docstring).
 
-        Analytic models fit to ~1e-15; the Exudyn H9's finite-difference matrices carry noise of
-        ~3e-6 (full) and ~4e-9 (reduced to blade modes), which no number of harmonics removes.
+        Both H9 sides fit to ~1e-12 with H = 2; matrices from finite differences carry noise that no
+        number of harmonics removes (an earlier Exudyn H9: 3e-6), hence the loose default.
         """
         if system.at_azimuth is None:
             raise ValueError("this LinearSystem has no at_azimuth: its periodic coefficients are unknown")
