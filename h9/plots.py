@@ -164,8 +164,10 @@ def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarra
 def _draw_meshes(ax: plt.Axes, meshes: list) -> None:
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+    light = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
     for m in meshes:
         colours = np.asarray(m.visual.face_colors, float) / 255.0
+        colours[:, :3] *= (0.45 + 0.55 * np.abs(m.face_normals @ light))[:, None]  # simple diffuse shading
         ax.add_collection3d(Poly3DCollection(m.triangles, facecolors=colours, edgecolors="none"))
 
 
