@@ -32,7 +32,7 @@ def h9(request: pytest.FixtureRequest) -> LinearSystem:
 def test_mbc_equals_floquet_on_the_reduced_h9(method: str) -> None:
     """Issue 4: on the H9 of either side (blades reduced to 6 hub-fixed complex modes each, the same
     periodic system for both analyses) every Floquet exponent, resolved into the fixed frame, equals an
-    MBC eigenvalue to 1e-6 relative (measured with 1024 steps: FEM 6e-9; with 512: 4e-7); a rigid-body
+    MBC eigenvalue to 1e-6 relative (measured with 1024 steps: FEM 6e-9, Exudyn 5e-9); a rigid-body
     mode below 0.1 rad/s is held to 1e-7 rad/s absolute instead."""
     red = reduce(_h9(method), 6)
     periodic = PeriodicSystem.from_system(red)
