@@ -140,3 +140,15 @@ def test_single_blade_flap_hinge_mode_follows_one_per_rev(blade_fans):
     assert f[0] == 0.0
     ratio = f[10:] / fine.speeds_hz[10:]
     assert np.all((ratio > 1.0) & (ratio < 1.06)), ratio
+
+
+def test_label_following_keeps_labels_and_flags_the_character_exchange():
+    """``follow="label"``: every row's label is its track's name; across the flap-lag veering the
+    labelled mode is not the MAC continuation, and that step is flagged instead of hidden."""
+    speeds = parse_speeds("0:8:0.5")
+    cf = campbell(chain_cfg(pitch=30.0), speeds, builder=chain, n_modes=3, progress=False, refine=2,
+                  follow="label").cases[0]
+    rows = cf.rows()
+    assert rows and all(r["track"] == r["label"] for r in rows)
+    flagged = {s for _, s in cf.flagged()}
+    assert flagged and all(3.5 < s < 5.5 for s in flagged), flagged
