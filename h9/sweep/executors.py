@@ -49,8 +49,8 @@ def run_tasks(
             stats.cached += 1
         else:
             todo.append(i)
-    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), unit="pt", disable=not progress,
-               desc="sweep", leave=False)
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), unit="pt", disable=None if progress else True,
+               desc="sweep", leave=False)  # None: shown on a terminal only
     try:
         for i, result in _execute([tasks[i] for i in todo], todo, jobs, scheduler):
             if cache is not None:
