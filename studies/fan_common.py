@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-import numpy as np
 
 from h9 import plots
 from h9.sweep import CaseFan, Fan, write
@@ -34,6 +33,3 @@ def summary(fan: Fan) -> str:
     return (f"{p['computed']} points computed ({p['by_shortcut']} by the speed shortcut), {p['cached']} cached, "
             f"{p['refinement']} refinement points, {flags} flagged steps, {fan.meta['seconds']:.1f} s")
 
-
-def frequency_range(cf: CaseFan, fmax: float) -> np.ndarray:
-    return np.where(cf.values("frequency_hz") <= fmax * 1.05, cf.values("frequency_hz"), np.nan)

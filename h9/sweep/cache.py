@@ -27,9 +27,6 @@ class Cache:
     def path(self, key: str) -> Path:
         return self.directory / f"{key}.npz"
 
-    def __contains__(self, key: str) -> bool:
-        return self.path(key).is_file()
-
     def get(self, key: str) -> PointResult | None:
         """The cached point, or None if absent or unreadable."""
         path = self.path(key)
