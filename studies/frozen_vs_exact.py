@@ -7,7 +7,8 @@ analysis (edges refined to 0.005 Hz), and lists where they disagree.
 
 Writes results/stability/frozen_vs_exact.md, .csv (one row per speed, factor and analysis) and .png;
 with ``--floquet-cost`` instead results/stability/floquet_cost.md (Floquet's cost and accuracy on the
-H9 against MBC, and where it stops being practical).
+H9 against MBC, and where it stops being practical); with ``--cross-check`` results/stability/
+fem_vs_mbs.md (the two model sides against each other with both analyses).
 Runs on the FEM H9 if it exists, else on the Exudyn H9 (``--method`` forces one).
 
 Run: .venv/bin/python studies/frozen_vs_exact.py [--method fem|mbs] [--step 0.25] [--n 80]
@@ -166,6 +167,33 @@ def floquet_cost(method: str) -> str:
     return "\n".join(lines)
 
 
+def cross_check(speed_hz: float = NOMINAL_HZ, n_modes: int = 90) -> str:
+    """FEM against Exudyn H9 (soft suspension) with both analyses: every mode, nearest-frequency pairs."""
+    cfg = config.load(ROOT / "models" / "h9.toml")
+    systems = {m: linear_system(cfg, speed_hz, m) for m in ("fem", "mbs")}
+    lines = [f"# FEM vs Exudyn H9 at {speed_hz:g} Hz, soft suspension, frozen and exact (MBC)", "",
+             "Each FEM mode paired with the Exudyn mode nearest in frequency; differences in %. Regressing "
+             "cyclic modes sit at low fixed-frame frequencies (f_rot - m n), which magnifies a relative "
+             "difference by f_rot / f_fixed; the rotating-frame row shows the same modes unmagnified.", "",
+             "| analysis | modes 1-60 Hz | max diff (%) | at (Hz, label) | rms (%) | modes 0.2-1 Hz | max diff (%) |",
+             "|---|---|---|---|---|---|---|"]
+    for analysis in ("frozen", "mbc", "mbc, rotating frame"):
+        modes = {}
+        for m, system in systems.items():
+            modes[m] = (analyse(system, "frozen", n_modes) if analysis == "frozen"
+                        else analyse(system, "mbc", n_modes, frame="rotating" if "rotating" in analysis else "fixed"))
+        fa, fb = modes["fem"].frequency_hz, modes["mbs"].frequency_hz
+        diff = np.array([100.0 * (fb[np.argmin(np.abs(fb - f))] - f) / f if f > 0 else np.nan for f in fa])
+        high = (fa >= 1.0) & (fa <= 60.0)
+        low = (fa > FREE_BODY_HZ) & (fa < 1.0)
+        worst = int(np.flatnonzero(high)[np.argmax(np.abs(diff[high]))])
+        lines.append(f"| {analysis} | {int(high.sum())} | {np.max(np.abs(diff[high])):.4f} | "
+                     f"{fa[worst]:.4f}, {modes['fem'].labels[worst]} | {np.sqrt(np.mean(diff[high] ** 2)):.4f} | "
+                     f"{int(low.sum())} | {np.max(np.abs(diff[low]), initial=0.0):.4f} |")
+        print(lines[-1], flush=True)
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--method", choices=("fem", "mbs"))
@@ -174,9 +202,14 @@ def main() -> None:
     parser.add_argument("--step", type=float, default=0.25)
     parser.add_argument("--n", type=int, default=80, help="lowest modes considered per analysis")
     parser.add_argument("--floquet-cost", action="store_true", help="only write floquet_cost.md")
+    parser.add_argument("--cross-check", action="store_true", help="only write fem_vs_mbs.md")
     args = parser.parse_args()
     base = config.load(ROOT / "models" / "h9.toml")
     method = args.method or available_method(base)
+    if args.cross_check:
+        OUT.mkdir(parents=True, exist_ok=True)
+        (OUT / "fem_vs_mbs.md").write_text(cross_check())
+        return
     if args.floquet_cost:
         OUT.mkdir(parents=True, exist_ok=True)
         (OUT / "floquet_cost.md").write_text(floquet_cost(method))
