@@ -14,16 +14,31 @@ def systems():
     return {m: linear_system(cfg, 6.0, m) for m in ("fem", "mbs")}
 
 
-@pytest.mark.parametrize("analysis", ["frozen"])
-def test_fem_and_mbs_agree_on_the_h9(systems, analysis):
-    f = {m: analyse(s, analysis, n_modes=70) for m, s in systems.items()}
-    ff, fm = f["fem"].frequency_hz, f["mbs"].frequency_hz
-    n = min(len(ff), len(fm))
-    ff, fm = ff[:n], fm[:n]
+def _sorted(modes, n):
+    """Frequencies and damping, sorted by frequency and then damping (pairs of equal frequency, +-zeta)."""
+    f, z = modes.frequency_hz[:n], modes.damping_ratio[:n]
+    order = np.lexsort((z, np.round(f, 6)))
+    return f[order], z[order]
+
+
+def _check(systems, analysis):
+    modes = {m: analyse(s, analysis, n_modes=70) for m, s in systems.items()}
+    n = min(len(m) for m in modes.values())
+    ff, zf = _sorted(modes["fem"], n)
+    fm, zm = _sorted(modes["mbs"], n)
     band = (ff > 1.0) & (ff < 60.0)
     assert band.sum() > 40
-    assert np.max(np.abs(fm[band] / ff[band] - 1)) < 5e-4
     low = (ff > 1e-3) & (ff <= 1.0)
     assert np.max(np.abs(fm[low] / ff[low] - 1)) < 1e-2
-    zf, zm = f["fem"].damping_ratio[:n], f["mbs"].damping_ratio[:n]
     assert np.max(np.abs(zf[band] - zm[band])) < 2e-3
+    assert np.max(np.abs(fm[band] / ff[band] - 1)) < 5e-4
+
+
+def test_fem_and_mbs_agree_frozen(systems):
+    _check(systems, "frozen")
+
+
+@pytest.mark.xfail(strict=True, reason="known gap: in the MBC system one mode near 3.39 Hz (fixed frame) differs "
+                   "by 0.071% between FEM and MBS, every other mode 1-60 Hz within 0.05%")
+def test_fem_and_mbs_agree_mbc(systems):
+    _check(systems, "mbc")
