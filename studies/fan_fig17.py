@@ -1,5 +1,5 @@
 """Paper Fig. 17: the H9 (delta3 = -15 deg, alpha0 = 15 deg), frozen frequency fans up to 60 Hz for the
-soft, medium and stiff orthotropic suspension (f_s = 1, 10, 100), top down (FEM; 0.2 Hz steps and one
+soft, medium and stiff orthotropic suspension (f_s = 1, 10, 100), top down (FEM; 0.1 Hz steps and one
 refinement round to keep the run to minutes on two shared cores).
 
 Writes results/fans/fig17/{campbell.csv, campbell.json, fig17.png}.
@@ -20,7 +20,7 @@ FMAX = 60.0
 
 def main() -> None:
     cfg = config.load("h9")
-    fan = campbell(cfg, parse_speeds("0:8:0.2"), grid({"suspension.factor": FACTORS}), n_modes=60, jobs=2,
+    fan = campbell(cfg, parse_speeds("0:8:0.1"), grid({"suspension.factor": FACTORS}), n_modes=60, jobs=2,
                    cache_dir=CACHE, refine=1)
     out = save_fan(fan, "fig17")
     fig, axes = plt.subplots(3, 1, figsize=(8, 15), sharex=True)
