@@ -265,3 +265,17 @@ def test_arpack_failure_is_retried(cfg, monkeypatch):
     monkeypatch.setattr(points, "analyse", broken)
     retried = points.compute_point(task)
     np.testing.assert_allclose(retried.modes.frequency_hz, good.modes.frequency_hz, rtol=1e-9)
+
+
+def test_rotor_class_of_multiblade_patterns(cfg):
+    """Blade amplitudes cos(k psi_b) over five blades: k = 0 collective, 1 and 4 cyclic, 2 and 3
+    reactionless; four blades: k = 2 differential. Fewer than three blades: no class."""
+    from h9.sweep.points import rotor_class
+
+    for n, expected in ((5, ["collective", "cyclic", "reactionless", "reactionless", "cyclic"]),
+                        (4, ["collective", "cyclic", "differential", "cyclic"])):
+        system = chain(cfg.replace(**{"rotor.n_blades": n}), 1.0)
+        psi = np.repeat(2 * np.pi * np.arange(n) / n, 3)
+        shapes = np.column_stack([np.cos(k * psi + 0.3) * np.tile([1.0, 0.2, 0.1], n) for k in range(n)])
+        assert list(rotor_class(system, shapes)) == expected
+    assert rotor_class(chain(cfg, 1.0), np.ones((3, 2))) == ("", "")
