@@ -25,7 +25,8 @@ from h9.linear import FAMILIES, LinearSystem
 ZERO_RAD_S = 1e-3
 """Eigenvalues with |lambda| below this (rad/s) are zero (rigid-body) eigenvalues."""
 
-LABEL_ORDER = ("F", "L", "T", "S", "R", "U")
+RETRY_SIGMA = -1.7
+"""Second shift (rad/s) of the sparse solution when ARPACK fails at the first one."""
 
 
 @dataclass(frozen=True)
@@ -116,14 +117,24 @@ def solve(
     """Complex modes of ``sys`` sorted by frequency; the lowest ``n_modes`` if given.
 
     ``auto`` uses the dense solver for up to 600 DOFs or when all modes are wanted, otherwise
-    sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless).
+    sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless). If ARPACK
+    fails (its dneupd reordering error was seen at one H9 speed out of 81), the sparse solution is
+    repeated about RETRY_SIGMA and then replaced by the dense one.
     """
     if method == "auto":
         method = "dense" if (n_modes is None or sys.n_dof <= 600) else "sparse"
     if method == "sparse":
         if n_modes is None:
             raise ValueError("the sparse solver needs n_modes")
-        lam, vec = eigen_sparse(sys, n_modes, sigma)
+        lam = vec = None
+        for shift in (sigma, RETRY_SIGMA):
+            try:
+                lam, vec = eigen_sparse(sys, n_modes, shift)
+                break
+            except spla.ArpackError:
+                continue
+        if lam is None:
+            lam, vec = eigen_dense(sys)
     else:
         lam, vec = eigen_dense(sys)
     lam, vec = _one_per_pair(lam, vec)

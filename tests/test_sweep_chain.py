@@ -249,24 +249,6 @@ def test_campbell_csv_and_metadata(cfg, tmp_path):
     assert [c["set"] for c in meta["cases"]] == [{"rotor.pitch_deg": 0}, {"rotor.pitch_deg": 20}]
 
 
-def test_arpack_failure_is_retried(cfg, monkeypatch):
-    """A frozen point whose ARPACK run fails is solved with another shift and gives the same modes."""
-    from scipy.sparse.linalg import ArpackError
-
-    import h9.sweep.points as points
-
-    c = cfg.replace(**{"rotor.n_blades": 3, "rotor.pitch_deg": 10.0})
-    task = PointTask(c, 2.0, chain, "frozen", 3, 0.0, False)
-    good = points.compute_point(task)
-
-    def broken(*args, **kwargs):
-        raise ArpackError(1)
-
-    monkeypatch.setattr(points, "analyse", broken)
-    retried = points.compute_point(task)
-    np.testing.assert_allclose(retried.modes.frequency_hz, good.modes.frequency_hz, rtol=1e-9)
-
-
 def test_rotor_class_of_multiblade_patterns(cfg):
     """Blade amplitudes cos(k psi_b) over five blades: k = 0 collective, 1 and 4 cyclic, 2 and 3
     reactionless; four blades: k = 2 differential. Fewer than three blades: no class."""

@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.sparse.linalg import ArpackError
 from threadpoolctl import threadpool_limits
 
 import h9
@@ -25,7 +24,7 @@ from h9 import config
 from h9.analysis import analyse
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
-from h9.modes import Modes, solve
+from h9.modes import Modes
 
 Builder = Callable[[ModelConfig, float], LinearSystem]
 """A model side: (configuration, rotor speed in Hz) -> LinearSystem. Must be picklable (module level)."""
@@ -217,24 +216,6 @@ def mass_weighted(system: LinearSystem, shapes: np.ndarray) -> np.ndarray:
         return (v * np.sqrt(np.clip(w, 0.0, None))) @ (v.T @ shapes)
 
 
-RETRY_SIGMA = -1.7
-"""Second shift (rad/s) of the sparse frozen solution when ARPACK fails at the default one."""
-
-
-def _analyse(system: LinearSystem, analysis: str, n_modes: int) -> Modes:
-    """:func:`h9.analysis.analyse`; a frozen point whose ARPACK run fails is solved again with another
-    shift, then densely (ARPACK's dneupd reordering error occurred at one H9 speed out of 81)."""
-    try:
-        return analyse(system, analysis, n_modes)
-    except ArpackError:
-        if analysis != "frozen":
-            raise
-    try:
-        return solve(system, n_modes, method="sparse", sigma=RETRY_SIGMA)
-    except ArpackError:
-        return solve(system, n_modes, method="dense")
-
-
 def compute_point(task: PointTask) -> PointResult:
     """Build, analyse and classify one point (runs in a worker).
 
@@ -244,7 +225,7 @@ def compute_point(task: PointTask) -> PointResult:
     """
     with threadpool_limits(1, user_api="blas"):
         system, used = system_at(task)
-        modes = _analyse(system, task.analysis, task.n_modes)
+        modes = analyse(system, task.analysis, task.n_modes)
         weighted = mass_weighted(system, modes.shapes)
     classes = rotor_class(system, modes.shapes) if task.analysis != "mbc" else ("",) * len(modes)
     weighted = Modes(modes.eigenvalues, weighted, modes.family_energy, modes.labels)

@@ -1,0 +1,57 @@
+"""Eigen-solution details: sparse against dense, ARPACK failures, zero modes, MAC."""
+
+import numpy as np
+import pytest
+from scipy.sparse.linalg import ArpackError
+
+import h9.modes as modes
+from h9 import config
+from h9.structure.assembly import linear_system
+
+
+@pytest.fixture(scope="module")
+def blade():
+    return linear_system(config.load("blade_articulated"), 6.0)
+
+
+def test_sparse_equals_dense(blade):
+    """Shift-invert ARPACK against dense QZ: eigenvalues to 1e-7 relative (real parts to 1e-5 rad/s)."""
+    dense = modes.solve(blade, 12, method="dense")
+    sparse = modes.solve(blade, 12, method="sparse")
+    np.testing.assert_allclose(sparse.eigenvalues.imag, dense.eigenvalues.imag, rtol=1e-7)
+    np.testing.assert_allclose(sparse.eigenvalues.real, dense.eigenvalues.real, atol=1e-5)
+    assert sparse.labels == dense.labels
+
+
+@pytest.mark.parametrize("failures", [1, 2])
+def test_arpack_failure_falls_back(blade, monkeypatch, failures):
+    """A failed ARPACK run is repeated about another shift, a second failure goes dense: same modes."""
+    good = modes.solve(blade, 10, method="dense")
+    real = modes.eigen_sparse
+    calls = []
+
+    def flaky(sys, n_modes, sigma):
+        calls.append(sigma)
+        if len(calls) <= failures:
+            raise ArpackError(1)
+        return real(sys, n_modes, sigma)
+
+    monkeypatch.setattr(modes, "eigen_sparse", flaky)
+    got = modes.solve(blade, 10, method="sparse")
+    np.testing.assert_allclose(got.frequency_hz, good.frequency_hz, rtol=1e-7)
+    assert calls[:2] == [-0.5, modes.RETRY_SIGMA][: len(calls[:2])]
+
+
+def test_zero_modes_of_the_hinged_blade_at_rest():
+    """Non-rotating: the flap and the lag hinge give one zero mode each, labelled F and L, damping 0."""
+    md = modes.solve(linear_system(config.load("blade_articulated", {"rotor.pitch_deg": 0.0}), 0.0))
+    assert np.all(md.frequency_hz[:2] == 0.0) and np.all(md.damping_ratio[:2] == 0.0)
+    assert sorted(md.labels[:2]) == ["1.F", "1.L"]
+    assert md.frequency_hz[2] > 1.0
+
+
+def test_mac_of_a_mode_with_itself_and_others(blade):
+    md = modes.solve(blade, 6)
+    m = modes.mac(md.shapes, md.shapes)
+    assert np.allclose(np.diag(m), 1.0)
+    assert m.shape == (6, 6) and np.all(m <= 1.0 + 1e-12)
