@@ -15,6 +15,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
+from threadpoolctl import threadpool_limits
+
 from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
 from h9.build import METHODS
@@ -258,7 +260,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-        return args.func(args)
+        with threadpool_limits(1, user_api="blas"):  # small dense problems; processes parallelise sweeps
+            return args.func(args)
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)
         return 2

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from threadpoolctl import threadpool_limits
 
 from h9.config import load
 from h9.mbs import blade as chain
@@ -13,13 +12,6 @@ from h9.mbs.rotor import fixed_hub_joints
 from h9.mbs.tree import build
 from h9.modes import solve
 from h9.reference.paper import TABLES, paper_table
-
-
-@pytest.fixture(autouse=True, scope="module")
-def single_blas_thread():
-    """Small dense operations: OpenBLAS threads only contend on a shared 2-core machine."""
-    with threadpool_limits(1):
-        yield
 
 
 def table_case(number: int, **overrides):

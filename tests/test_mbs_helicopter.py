@@ -4,20 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from threadpoolctl import threadpool_limits
 
 from h9.config import load
 from h9.mbs.assembly import linear_system
 from h9.mbs.helicopter import mass_properties, suspension_stiffness
 from h9.modes import solve
 from h9.reference.paper import paper_table
-
-
-@pytest.fixture(autouse=True, scope="module")
-def single_blas_thread():
-    """Small dense operations: OpenBLAS threads only contend on a shared 2-core machine."""
-    with threadpool_limits(1):
-        yield
 
 
 @pytest.fixture(scope="module")
