@@ -494,3 +494,26 @@ def parse_value(raw: str, key: str = "--set") -> Any:
         if raw.replace("_", "").replace("-", "").isalnum() and not raw[:1].isdigit():
             return raw
         raise ConfigError(f"value {raw!r} is not valid TOML", key=key) from None
+
+
+def parse_number_list(text: str, key: str) -> list[float]:
+    """``"a,b,c"`` or ``"START:STOP:STEP"`` (STOP included, STEP > 0, finite ends) -> floats.
+
+    ``inf`` and ``-inf`` are allowed in a comma list, NaN nowhere. Raises :class:`ConfigError` naming ``key``.
+    """
+    text = text.strip()
+    try:
+        if ":" in text:
+            start, stop, step = (float(p) for p in text.split(":"))  # ValueError unless exactly three
+            if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
+                raise ValueError
+            n = int(math.floor((stop - start) / step + 1e-9))
+            return [round(start + k * step, 12) for k in range(n + 1)]
+        values = [float(p) for p in text.split(",")]
+    except ValueError:
+        raise ConfigError(f"expected a comma list or START:STOP:STEP (STEP > 0, STOP >= START), got {text!r}",
+                          key=key) from None
+    if any(math.isnan(v) for v in values):
+        raise ConfigError(f"expected numbers, got {text!r}", key=key)
+    return values
+

@@ -154,3 +154,12 @@ def test_console_script_missing_file_no_traceback():
     assert r.returncode == 2
     assert "Traceback" not in r.stderr and r.stderr.strip().count("\n") == 0
     assert "does-not-exist.toml" in r.stderr
+
+
+def test_parse_number_list():
+    assert config.parse_number_list("0:1:0.25", "--x") == [0.0, 0.25, 0.5, 0.75, 1.0]
+    assert config.parse_number_list("1.15, inf", "--P") == [1.15, float("inf")]
+    for bad in ("1:0:0.1", "0:1:0", "0:1", "a,b", "nan", "0:inf:1"):
+        with pytest.raises(config.ConfigError, match="--x") as err:
+            config.parse_number_list(bad, "--x")
+        assert "\n" not in str(err.value)

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from h9.config import ModelConfig
+from h9.config import ModelConfig, parse_number_list
 from h9.flap.aero import Aerodynamics
 from h9.flap.balance import Response, solve
 from h9.flap.blade import FlapModes
@@ -35,26 +35,9 @@ KEYS = ("P", "gamma", "mu", "theta_q", *DERIVATIVES)
 def parse_list(text: str, name: str) -> list[float]:
     """``"a,b,c"`` or ``"START:STOP:STEP"`` (STOP included) -> floats; ``inf`` / ``-inf`` allowed.
 
-    Raises ValueError naming ``name`` on bad input.
+    Raises ValueError (a ConfigError) naming ``name`` on bad input.
     """
-    text = text.strip()
-    try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not (math.isfinite(start) and math.isfinite(stop) and math.isfinite(step)) or step <= 0 \
-                    or stop < start:
-                raise ValueError
-            n = int(math.floor((stop - start) / step + 1e-9))
-            return [round(start + k * step, 12) for k in range(n + 1)]
-        values = [float(p) for p in text.split(",")]
-    except ValueError:
-        raise ValueError(f"{name}: expected a comma list or START:STOP:STEP (STEP > 0), got {text!r}") from None
-    if not values or any(math.isnan(v) for v in values):
-        raise ValueError(f"{name}: expected numbers, got {text!r}")
-    return values
+    return parse_number_list(text, name)
 
 
 @dataclass

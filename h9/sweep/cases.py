@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import itertools
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from h9.config import ConfigError, parse_value
+from h9.config import ConfigError, parse_number_list, parse_value
 
 
 @dataclass(frozen=True)
@@ -37,21 +36,7 @@ class Case:
 
 def parse_speeds(text: str) -> np.ndarray:
     """``START:STOP:STEP`` (Hz, STOP included) or a comma list of speeds."""
-    try:
-        if ":" in text:
-            parts = [float(p) for p in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if step <= 0 or stop < start:
-                raise ConfigError(f"needs STEP > 0 and STOP >= START, got {text!r}", key="--speeds")
-            n = int(math.floor((stop - start) / step + 1e-9)) + 1
-            speeds = start + step * np.arange(n)
-        else:
-            speeds = np.array([float(p) for p in text.split(",")])
-    except ValueError:
-        raise ConfigError(f"expects START:STOP:STEP or a comma list of numbers, got {text!r}",
-                          key="--speeds") from None
+    speeds = np.array(parse_number_list(text, "--speeds"))
     if not np.all(np.isfinite(speeds)) or np.any(speeds < 0):
         raise ConfigError(f"speeds must be finite and >= 0 Hz, got {text!r}", key="--speeds")
     return np.round(speeds, 12)
