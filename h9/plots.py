@@ -75,6 +75,16 @@ UNSTABLE_TOL = 1e-3
 carry numerical damping of order 1e-5 even at rest, so a tighter threshold would shade everything."""
 
 
+DAMPING_FMIN_HZ = 0.2
+"""Modes below this are left out of damping fans: the H9's free-body modes (0.01-0.06 Hz, springs far softer
+than anything else) carry numerical damping of either sign up to ~2e-3 in the frozen analysis."""
+
+
+def damping_in_band(frequency_hz: np.ndarray, damping: np.ndarray, fmin: float, fmax: float) -> np.ndarray:
+    """The damping ratios of the modes between ``fmin`` and ``fmax`` (Hz), NaN elsewhere."""
+    return np.where((frequency_hz >= fmin) & (frequency_hz <= fmax), damping, np.nan)
+
+
 def shade_unstable(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray, tol: float = UNSTABLE_TOL) -> None:
     """Grey bands over the speed ranges where some track has damping ratio below ``-tol``."""
     unstable = np.nanmin(np.where(np.isnan(damping), np.inf, damping), axis=0) < -tol
@@ -139,8 +149,10 @@ def save(fig: plt.Figure, path: str | Path) -> Path:
 
 def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarray, names: Sequence[str],
              out_dir: str | Path, title: str = "", n_blades: int = 1, operating_hz: float | None = None,
-             fmax: float | None = None, stem: str = "fan", families: np.ndarray | None = None) -> list[Path]:
-    """``{stem}_frequency.png`` and ``{stem}_damping.png`` of one case."""
+             fmax: float | None = None, stem: str = "fan", families: np.ndarray | None = None,
+             fmin_damping: float = DAMPING_FMIN_HZ) -> list[Path]:
+    """``{stem}_frequency.png`` and ``{stem}_damping.png`` of one case (damping of the modes in
+    ``fmin_damping`` .. ``fmax`` Hz)."""
     fmax = fmax or float(np.nanmax(frequency_hz)) * 1.02
     fig, ax = plt.subplots(figsize=(7, 5))
     draw_fan(ax, speeds_hz, frequency_hz, names, families=families)
@@ -148,7 +160,7 @@ def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarra
     family_legend(ax, names)
     paths = [save(fig, Path(out_dir) / f"{stem}_frequency.png")]
     fig, ax = plt.subplots(figsize=(7, 4))
-    visible = np.where(frequency_hz <= fmax, damping, np.nan)
+    visible = damping_in_band(frequency_hz, damping, fmin_damping, fmax)
     draw_fan(ax, speeds_hz, visible, names, families=families)
     damping_axes(ax, speeds_hz, visible, operating_hz, title)
     family_legend(ax, names)
