@@ -8,8 +8,8 @@ import pytest
 from h9 import config
 from h9.modes import solve
 from h9.reference.paper import paper_table
+from h9.rigid_body import euler_zxz_deg, kardan_angles_deg, principal_axes
 from h9.structure.helicopter import HelicopterModel
-from h9.structure.rigid_body import euler_zxz_deg, kardan_angles_deg, principal_axes
 
 
 @pytest.fixture(scope="module")

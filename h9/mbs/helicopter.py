@@ -33,6 +33,7 @@ import numpy as np
 from h9.config import ModelConfig
 from h9.mbs.rotor import add_rotor, fixed_hub_joints
 from h9.mbs.tree import Joint
+from h9.rigid_body import euler_zxz_deg, kardan_angles_deg, principal_axes
 
 
 @dataclass(frozen=True)
@@ -54,14 +55,12 @@ class MassProperties:
     @property
     def kardan_deg(self) -> np.ndarray:
         """alpha, beta, gamma of R = R_z(gamma) R_y(beta) R_x(alpha) (extrinsic x-y-z)."""
-        R = self.principal_axes
-        return np.rad2deg([np.arctan2(R[2, 1], R[2, 2]), -np.arcsin(R[2, 0]), np.arctan2(R[1, 0], R[0, 0])])
+        return np.array(kardan_angles_deg(self.principal_axes))
 
     @property
     def euler_deg(self) -> np.ndarray:
         """psi, theta, phi of R = R_z(psi) R_x(theta) R_z(phi) (Z-X-Z)."""
-        R = self.principal_axes
-        return np.rad2deg([np.arctan2(R[0, 2], -R[1, 2]), np.arccos(R[2, 2]), np.arctan2(R[2, 0], R[2, 1])])
+        return np.array(euler_zxz_deg(self.principal_axes))
 
 
 def rigid_sum(joints: list[Joint]) -> tuple[float, np.ndarray, np.ndarray]:
@@ -70,15 +69,6 @@ def rigid_sum(joints: list[Joint]) -> tuple[float, np.ndarray, np.ndarray]:
     for j in joints:
         total.add_body(j.mass, j.com, j.inertia)
     return total.mass, total.com, total.inertia
-
-
-def _principal(inertia: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    values, vectors = np.linalg.eigh(inertia)
-    for i in range(3):
-        vectors[:, i] *= np.sign(vectors[i, i])
-    if np.linalg.det(vectors) < 0:
-        vectors[:, 2] *= -1.0
-    return values, vectors
 
 
 def _tail_rotor_body(cfg: ModelConfig) -> tuple[float, np.ndarray, np.ndarray]:
@@ -96,7 +86,7 @@ def mass_properties(cfg: ModelConfig) -> MassProperties:
     fus = Joint("fus", "R", "R", "x", -1, np.zeros(3), np.eye(3))
     fus.add_body(f.mass_kg, np.array(f.cg_m), np.diag(f.inertia_kg_m2))
     fus.add_body(m_r, c_r, J_r)
-    values, axes = _principal(fus.inertia)
+    values, axes = principal_axes(fus.inertia)
     J_hub = J_r + m_r * (np.dot(c_r, c_r) * np.eye(3) - np.outer(c_r, c_r))
     return MassProperties(fus.mass, fus.com, fus.inertia, values, axes, m_r, J_hub)
 

@@ -36,9 +36,9 @@ import numpy as np
 
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
+from h9.rigid_body import principal_axes, rigid_body_mass, skew
 from h9.structure.assembly import blade_azimuths, rotor_blade
 from h9.structure.blade import BladeMatrices
-from h9.structure.rigid_body import principal_axes, rigid_body_mass, skew
 
 FIXED_LABELS = ("fus.x", "fus.y", "fus.z", "fus.rx", "fus.ry", "fus.rz",
                 "susp.u", "susp.v", "susp.w", "susp.alpha", "susp.beta", "susp.gamma")

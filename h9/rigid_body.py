@@ -1,4 +1,4 @@
-"""Rigid-body helpers: cross-product matrix, 6 x 6 mass matrix about a point, principal axes, angle sets."""
+"""Rigid-body math shared by both model sides: cross-product matrix, 6 x 6 mass matrix, principal axes, angles."""
 
 from __future__ import annotations
 
