@@ -78,15 +78,6 @@ class Modes:
 # --------------------------------------------------------------------------------------------------
 
 
-def _state_pencil(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
-    """A x = lambda B x with x = [q, q']: A = [[0, I], [-K, -D]], B = [[I, 0], [0, M]]."""
-    n = sys.n_dof
-    eye = np.eye(n)
-    A = np.block([[np.zeros((n, n)), eye], [-sys.K, -sys.D]])
-    B = np.block([[eye, np.zeros((n, n))], [np.zeros((n, n)), sys.M]])
-    return A, B
-
-
 def eigen_dense(sys: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
     """All eigenvalues (rad/s) and displacement eigenvectors (n_dof x 2 n_dof)."""
     A = sys.state_matrix()

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from h9.rigid_body import skew
 from h9.structure.sections import Section
 
 NODE_DOFS = ("u", "v", "w", "rx", "ry", "rz")
@@ -139,11 +140,8 @@ def section_spin_forms(J0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     C = J0 W - 1/2 [J0 e_z]x and E = W^T J0 W + 1/2 (J0 e_z e_z^T + e_z e_z^T J0) - (e_z^T J0 e_z) I, W = [e_z]x.
     """
     ez = np.array([0.0, 0.0, 1.0])
-    W = _skew(ez)
-    C = J0 @ W - 0.5 * _skew(J0 @ ez)
+    W = skew(ez)
+    C = J0 @ W - 0.5 * skew(J0 @ ez)
     E = W.T @ J0 @ W + 0.5 * (np.outer(J0 @ ez, ez) + np.outer(ez, J0 @ ez)) - (ez @ J0 @ ez) * np.eye(3)
     return C, E
 
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])

@@ -45,11 +45,6 @@ class Section:
         """(Iyy + Izz) / A: multiplies the tension in the trapeze torsional stiffness."""
         return self.rhoIp / self.rhoA
 
-    @property
-    def propeller_inertia_kg_m(self) -> float:
-        """rho (Izz - Iyy) = rho (I_lag - I_flap) cos 2 alpha: Omega^2 times it is the propeller stiffness."""
-        return self.rhoIzz - self.rhoIyy
-
 
 def translational_only(sec: Section) -> Section:
     """The same section without rotary and polar inertia (mass of the beam axis only)."""
