@@ -21,6 +21,7 @@ from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
 from h9.analysis.errors import NotApplicable
 from h9.build import METHODS
+from h9.modes import LABEL_RULES
 
 DEFAULT_MODES_LARGE = 60
 """Modes reported by default for systems of more than 600 DOFs (the helicopter); smaller ones: all."""
@@ -50,6 +51,12 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
                    help="frozen (the paper's), mbc (multiblade coordinates) or floquet")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
+
+
+def _add_label_rule(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--labels", choices=LABEL_RULES, default="paper",
+                   help=f"{what}: the paper's (largest energy share, default) or conserved (family counts of "
+                        "a veering pair kept, as mode tracking names tracks)")
 
 
 def _add_blade_modes(p: argparse.ArgumentParser) -> None:
@@ -84,7 +91,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
     except NotApplicable as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
         raise UsageError(f"--analysis {args.analysis}: {err}") from None
-    records = modes.records()
+    records = modes.with_labels(args.labels).records()
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
                "speed_hz": args.speed, "modes": records}
@@ -159,12 +166,13 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     study = sweep.study_or_none(args.model)
     if study is not None:
         cfg, speeds, cases = config.load(study.model), study.speeds_hz, study.cases
-        opts = {"method": args.method, "analysis": args.analysis, **study.options}
+        opts = {"method": args.method, "analysis": args.analysis, "labels": args.labels, **study.options}
     else:
         if args.speeds is None:
             raise UsageError("--speeds START:STOP:STEP is required (or give a study file)")
         cfg, speeds = config.load(args.model), sweep.parse_speeds(args.speeds)
-        cases, opts = sweep.grid(sweep.parse_sets(args.set or [])), {"method": args.method, "analysis": args.analysis}
+        cases, opts = sweep.grid(sweep.parse_sets(args.set or [])), {"method": args.method, "analysis": args.analysis,
+                                                               "labels": args.labels}
         for case in cases:  # validate every combination before the sweep starts
             cfg.replace(**case.overrides)
     n_modes = args.n or opts.pop("n_modes", None) or (60 if cfg.kind == "helicopter" else 30)
@@ -221,6 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n", type=int, default=None,
                    help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    _add_label_rule(p, "mode labels")
     _add_blade_modes(p)
     p.set_defaults(func=_cmd_modes)
 
@@ -247,6 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--operating-speed", type=float, default=6.0, help="rotor speed marked in the fans (Hz)")
     p.add_argument("--fmax", type=float, default=None, help="upper frequency limit of the fans (Hz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_label_rule(p, "the label column")
     _add_blade_modes(p)
     p.set_defaults(func=_cmd_campbell)
 

@@ -7,8 +7,8 @@ pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Re
 * ``damping_ratio`` = -Re(lambda) / |lambda| (the paper's "Nat.Dmp."; 0 for a zero eigenvalue),
 * ``label`` such as ``"1.F"``: the family with the largest share of modal kinetic energy
   (F flap, L lag, T torsion, S axial, R rigid body, U suspension), numbered per family in
-  frequency order as the paper does (:func:`label_modes` can also conserve the family counts in
-  veerings, where the paper's ordinals shift).
+  frequency order as the paper does (``label_rule="paper"``); ``"conserved"`` keeps the family counts
+  of a veering group instead, where the paper's ordinals shift (:func:`label_modes`).
 """
 
 from __future__ import annotations
@@ -26,6 +26,10 @@ from h9.linear import FAMILIES, LinearSystem
 
 ZERO_RAD_S = 1e-3
 """Eigenvalues with |lambda| below this (rad/s) are zero (rigid-body) eigenvalues."""
+
+LABEL_RULES = ("paper", "conserved")
+"""How modes are labelled: the paper's largest-share rule, or the count-conserving one that mode
+tracking uses (the two differ only where two mixed modes of a veering lean to one family)."""
 
 RETRY_SIGMA = -1.7
 """Second shift (rad/s) of the sparse solution when ARPACK fails at the first one."""
@@ -64,6 +68,13 @@ class Modes:
             {"index": i + 1, "frequency_hz": float(f), "damping_ratio": float(z), "label": lab}
             for i, (f, z, lab) in enumerate(zip(self.frequency_hz, self.damping_ratio, self.labels))
         ]
+
+    def with_labels(self, rule: str) -> Modes:
+        """The same modes labelled by ``rule`` (one of LABEL_RULES)."""
+        if rule not in LABEL_RULES:
+            raise ValueError(f"unknown label rule {rule!r}; use one of {LABEL_RULES}")
+        labels = label_modes(self.eigenvalues, self.family_energy, conserve=rule == "conserved")
+        return Modes(self.eigenvalues, self.shapes, self.family_energy, labels)
 
     def take(self, idx: np.ndarray | slice) -> Modes:
         """A subset of the modes (labels kept as they are)."""

@@ -35,6 +35,24 @@ def test_modes_csv_and_table_agree(capsys):
     assert "1.L" in table and "3.4146" in table
 
 
+def test_label_rules_on_table4(capsys):
+    """``--labels``: Table 4's 47.7/48.6 Hz pair is 1.T, 2.T by the paper's rule (default), one lag and
+    one torsion mode by the conserved one; frequencies and order are the same."""
+    docs = {}
+    for rule in ("paper", "conserved"):
+        code, out, _ = run(capsys, "modes", "blade_articulated", "--speed", "6", "--n", "16", "--format", "json",
+                           "--labels", rule)
+        assert code == 0
+        docs[rule] = json.loads(out)["modes"]
+    f = [m["frequency_hz"] for m in docs["paper"]]
+    assert f == [m["frequency_hz"] for m in docs["conserved"]]
+    pick = [min(range(len(f)), key=lambda i: abs(f[i] - x)) for x in (47.72, 48.56, 92.48, 144.12)]
+    assert [docs["paper"][i]["label"] for i in pick] == ["1.T", "2.T", "3.L", "3.T"]
+    assert [docs["conserved"][i]["label"] for i in pick] == ["3.L", "1.T", "4.L", "2.T"]
+    code, _, err = run(capsys, "modes", "blade_articulated", "--labels", "gyrblad")
+    assert code == 2 and "--labels" in err
+
+
 def test_set_override_changes_the_answer(capsys):
     _, a, _ = run(capsys, "modes", "blade_articulated", "--speed", "6", "--n", "8", "--format", "json")
     _, b, _ = run(capsys, "modes", "blade_articulated", "--speed", "6", "--n", "8", "--format", "json",

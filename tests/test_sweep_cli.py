@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 
 from h9.cli import main
 
@@ -20,6 +21,16 @@ def test_campbell_cli_writes_outputs_and_resumes(tmp_path, capsys):
     assert (tmp_path / "campbell.json").is_file()
     assert main(args) == 0
     assert "0 points computed, 6 from the cache" in capsys.readouterr().err
+
+
+def test_campbell_cli_conserved_labels_are_the_track_names(tmp_path, capsys):
+    """``--labels conserved`` around Table 4 (alpha0 = 30 deg, 5-6 Hz): every row's label is its track's name."""
+    assert main(["campbell", "blade_articulated", "--speeds", "5:6:0.5", "--n", "16", "--labels", "conserved",
+                 "--out", str(tmp_path), "--quiet", "--no-cache"]) == 0
+    rows = list(csv.DictReader((tmp_path / "campbell.csv").open()))
+    assert len(rows) == 3 * 16 and all(r["track"] == r["label"] for r in rows)
+    assert {"1.T", "2.T", "3.L", "4.L"} <= {r["label"] for r in rows if r["speed_hz"] == "6"}
+    assert json.loads((tmp_path / "campbell.json").read_text())["labels"] == "conserved"
 
 
 def test_campbell_cli_bad_input_is_one_line_exit_2(tmp_path, capsys):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from test_sweep_chain import F0, FLAP_SLOPE, L0, MODEL, T0, chain
@@ -255,14 +257,19 @@ PAPER_LABEL_GAP = {
 }
 
 
-def test_single_blade_rows_carry_their_tracks_label(blade_fan, request):
-    """The issue's literal criterion: every row's single-point label (``h9 modes``, the paper's
-    convention) is its track's name. It holds at alpha0 = 0; at 15 and 30 deg the paper's labelling
-    double-counts one family of some veering pairs (as Table 4 does at 6 Hz): strict xfail naming the gap."""
+@pytest.mark.parametrize("rule", ["paper", "conserved"])
+def test_single_blade_rows_carry_their_tracks_label(blade_fan, rule, request):
+    """The issue's literal criterion: every row's single-point label (``h9 modes --labels RULE``) is
+    its track's name, so no track changes label from 0 to 8 Hz. With the conserved rule it holds at
+    every alpha0. With the paper's rule (the default, which Table 4 fixes) it holds at alpha0 = 0; at
+    15 and 30 deg the paper's labelling double-counts one family of some veering pairs (as Table 4
+    does at 6 Hz): strict xfail naming the gap."""
     cfg, cf = blade_fan
-    if cfg.rotor.pitch_deg in PAPER_LABEL_GAP:
+    if rule == "paper" and cfg.rotor.pitch_deg in PAPER_LABEL_GAP:
         request.applymarker(pytest.mark.xfail(strict=True, reason=PAPER_LABEL_GAP[cfg.rotor.pitch_deg]))
-    wrong = [(r["speed_hz"], r["track"], r["label"]) for r in cf.rows() if r["track"] != r["label"]]
+    rows = dataclasses.replace(cf, label_rule=rule).rows()
+    assert len(rows) >= N_MODES * len(FAN_SPEEDS)
+    wrong = [(r["speed_hz"], r["track"], r["label"]) for r in rows if r["track"] != r["label"]]
     assert wrong == []
 
 

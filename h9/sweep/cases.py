@@ -7,7 +7,7 @@
 
       model = "blade_articulated.toml"     # relative to the study file
       speeds = "0:8:0.1"                   # or a list of numbers
-      method = "fem"                       # optional: analysis, n_modes as well
+      method = "fem"                       # optional: analysis, n_modes, labels as well
       [[case]]                             # any number of cases; or a [grid] table of lists
       name = "alpha0 = 15"
       set = { "rotor.pitch_deg" = 15.0 }
@@ -23,7 +23,10 @@ from typing import Any
 
 import numpy as np
 
+from h9.analysis import ANALYSES
+from h9.build import METHODS
 from h9.config import ConfigError, parse_number_list, parse_value
+from h9.modes import LABEL_RULES
 
 
 @dataclass(frozen=True)
@@ -98,7 +101,8 @@ class Study:
     options: dict[str, Any]
 
 
-STUDY_OPTIONS = ("method", "analysis", "n_modes")
+STUDY_OPTIONS = ("method", "analysis", "n_modes", "labels")
+_STUDY_CHOICES = {"method": METHODS, "analysis": ANALYSES, "labels": LABEL_RULES}
 
 
 def load_study(path: str | Path) -> Study:
@@ -121,6 +125,12 @@ def load_study(path: str | Path) -> Study:
     if "grid" in data:
         cases += grid({k: (v if isinstance(v, list) else [v]) for k, v in data["grid"].items()})
     options = {k: data[k] for k in STUDY_OPTIONS if k in data}
+    for key, choices in _STUDY_CHOICES.items():
+        if key in options and options[key] not in choices:
+            raise ConfigError(f"must be one of {list(choices)}, got {options[key]!r}", file=path, key=key)
+    n = options.get("n_modes")
+    if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
+        raise ConfigError(f"must be a positive integer, got {n!r}", file=path, key="n_modes")
     return Study((path.parent / data["model"]).resolve(), speeds_hz, cases or [Case("base")], options)
 
 

@@ -6,8 +6,10 @@ and returns a :class:`Fan`. :func:`write` stores ``campbell.csv`` (GUIDE.md sect
 requested speed and tracked mode) and ``campbell.json`` (configuration, versions, analysis, run stats).
 
 Tracks are handed over by count-conserving labels (:func:`track_labels`) and named by the one they
-carry most; a row's ``label`` is the single-point label of ``h9 modes`` (the paper's convention). On
-the single blade the two differ only where the paper's ordinals shift in a veering (e.g. Table 4).
+carry most; a row's ``label`` is the single-point label of ``h9 modes`` by the same rule (``labels``:
+the paper's, default, or ``"conserved"``). On the single blade the paper's rule and the track names
+differ only where the paper's ordinals shift in a veering (e.g. Table 4); the conserved rule's labels
+are the track names there.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import h9
 from h9 import config
 from h9.analysis.errors import NotApplicable
 from h9.config import ModelConfig
-from h9.modes import label_modes
+from h9.modes import LABEL_RULES, label_modes
 from h9.sweep.cache import Cache
 from h9.sweep.cases import Case
 from h9.sweep.executors import RunStats, run_tasks
@@ -53,6 +55,8 @@ class CaseFan:
     """bool per point: a requested speed (False: inserted by refinement)"""
     tracks: Tracks
     n_modes: int
+    label_rule: str = "paper"
+    """rule of the rows' ``label`` (:data:`h9.modes.LABEL_RULES`)"""
 
     @property
     def speeds_hz(self) -> np.ndarray:
@@ -101,13 +105,14 @@ class CaseFan:
         previous = -1
         for p in np.flatnonzero(self.requested):
             pt = self.points[p]
+            labels = pt.modes.with_labels(self.label_rule).labels
             for t in self.shown():
                 j = self.tracks.index[t, p]
                 if j < 0:
                     continue
                 partners = dict.fromkeys(v for v in self.tracks.veering[t, previous + 1: p + 1] if v)
                 out.append({
-                    "speed_hz": pt.speed_hz, "track": self.tracks.names[t], "label": pt.modes.labels[j],
+                    "speed_hz": pt.speed_hz, "track": self.tracks.names[t], "label": labels[j],
                     "frequency_hz": float(pt.modes.frequency_hz[j]),
                     "damping_ratio": float(pt.modes.damping_ratio[j]), "case": self.case.name,
                     "rotor_class": pt.rotor_class[j], "mac": float(self.tracks.mac[t, p]),
@@ -161,6 +166,7 @@ def campbell(
     cache_dir: str | Path | None = None,
     refine: int = 3,
     follow: str = "label",
+    labels: str = "paper",
     shortcut: bool = True,
     progress: bool = True,
     builder: Builder | None = None,
@@ -171,7 +177,8 @@ def campbell(
     ``builder`` replaces the model side chosen by ``method`` (any picklable (cfg, speed_hz) ->
     LinearSystem). ``refine`` halvings of the step are tried where tracking is ambiguous. ``follow``
     chooses what a track is (:func:`h9.sweep.tracking.track`): one label, handed over between
-    branches at veerings (``label``), or one continuous branch (``shape``). ``blade_modes`` reduces
+    branches at veerings (``label``), or one continuous branch (``shape``). ``labels`` is the rule of
+    the rows' ``label`` column (:data:`h9.modes.LABEL_RULES`, as ``h9 modes --labels``). ``blade_modes`` reduces
     every blade to that many hub-fixed modes before the analysis (Floquet on the H9).
     """
     t0 = time.perf_counter()
@@ -179,6 +186,8 @@ def campbell(
     requested = np.unique(np.round(np.asarray(speeds_hz, float), 12))
     if len(requested) == 0:
         raise ValueError("no speeds to sweep")
+    if labels not in LABEL_RULES:
+        raise ValueError(f"unknown label rule {labels!r}; use one of {LABEL_RULES}")
     if blade_modes is not None and analysis == "mbc":
         raise NotApplicable("blade_modes (--blade-modes) is for frozen and Floquet sweeps; MBC runs on the full system")
     min_step = (np.min(np.diff(requested)) if len(requested) > 1 else 1.0) / 2**refine
@@ -209,12 +218,12 @@ def campbell(
     for k, case in enumerate(cases):
         pts = [points[k][s] for s in sorted(points[k])]
         req = np.isin(np.array(sorted(points[k])), requested)
-        fans.append(CaseFan(case, cfgs[k], pts, req, tracks[k], n_modes))
+        fans.append(CaseFan(case, cfgs[k], pts, req, tracks[k], n_modes, labels))
     meta = {
         "model": cfg.name, "model_file": cfg.source, "method": method, "analysis": analysis,
         "n_modes": n_modes, "builder": builder_name(builder), "speeds_hz": [float(s) for s in requested],
         "cases": [{"name": c.name, "set": c.overrides} for c in cases],
-        "config": config.to_dict(cfg), "refine": refine, "follow": follow, "shortcut": shortcut,
+        "config": config.to_dict(cfg), "refine": refine, "follow": follow, "labels": labels, "shortcut": shortcut,
         "blade_modes": blade_modes,
         "points": {"computed": stats.computed, "cached": stats.cached, "by_shortcut": stats.shortcut,
                    "refinement": int(sum(len(p) for p in points) - len(requested) * len(cases))},
