@@ -3,16 +3,17 @@
 Both model sides (FEM in :mod:`h9.structure`, Exudyn in :mod:`h9.mbs`) produce one. Units: SI
 (q in m or rad, M in kg or kg m^2, D in N s/m, K in N/m).
 
-Per DOF the system carries:
+What every DOF is lives in its :class:`Dofs` table (``system.dofs``; the same columns are also
+``system.dof_labels``, ``dof_family``, ``blade_index``, ``blade_dof``, ``dof_position_m``):
 
-* ``dof_labels``: a unique name, e.g. ``"b2.n17.w"`` (blade 2, node 17, flap displacement),
+* ``labels``: a unique name, e.g. ``"b2.n17.w"`` (blade 2, node 17, flap displacement),
   ``"b1.flap_hinge"``, ``"fus.x"``, ``"susp.alpha"``;
-* ``dof_family``: what kind of motion it is, for mode labelling: ``"F"`` flap, ``"L"`` lag,
+* ``families``: what kind of motion it is, for mode labelling: ``"F"`` flap, ``"L"`` lag,
   ``"T"`` torsion, ``"S"`` axial (extension), ``"R"`` rigid body / fuselage, ``"U"`` suspension;
 * ``blade_index``: 0 .. n_blades-1 for DOFs measured relative to a rotating blade, -1 for
   fixed-frame (fuselage, suspension) DOFs. Blade DOFs of equal ``blade_dof`` index are the same
   physical coordinate on different blades (what the multiblade transform needs);
-* ``dof_position_m``: radial position of the DOF's node along the blade (NaN off the blade).
+* ``position_m``: radial position of the DOF's node along the blade (NaN off the blade).
 
 ``omega_rad_s`` is the main-rotor speed and ``blade_azimuths_rad`` the azimuth of every blade at the
 instant the matrices were evaluated (frozen linearization).
@@ -20,7 +21,7 @@ instant the matrices were evaluated (frozen linearization).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -30,17 +31,63 @@ FAMILIES = ("F", "L", "T", "S", "R", "U")
 
 
 @dataclass(frozen=True, eq=False)
+class Dofs:
+    """The DOF table of a system (see module docstring): one entry per DOF in every column."""
+
+    labels: tuple[str, ...]
+    families: tuple[str, ...]
+    blade_index: np.ndarray
+    blade_dof: np.ndarray
+    position_m: np.ndarray
+
+    def __post_init__(self) -> None:
+        n = len(self.labels)
+        for name in ("families", "blade_index", "blade_dof", "position_m"):
+            if len(getattr(self, name)) != n:
+                raise ValueError(f"{name} has {len(getattr(self, name))} entries, expected {n}")
+        bad = set(self.families) - set(FAMILIES)
+        if bad:
+            raise ValueError(f"unknown DOF families {sorted(bad)}; allowed {FAMILIES}")
+        if len(set(self.labels)) != n:
+            raise ValueError("DOF labels are not unique")
+
+    def __len__(self) -> int:
+        return len(self.labels)
+
+    def __add__(self, other: Dofs) -> Dofs:
+        """Both tables, this one first."""
+        return Dofs(self.labels + other.labels, self.families + other.families,
+                    np.r_[self.blade_index, other.blade_index], np.r_[self.blade_dof, other.blade_dof],
+                    np.r_[self.position_m, other.position_m])
+
+    @classmethod
+    def fixed(cls, labels: Sequence[str], families: Sequence[str]) -> Dofs:
+        """Fixed-frame DOFs (blade_index and blade_dof -1, no blade position)."""
+        n = len(labels)
+        return cls(tuple(labels), tuple(families), np.full(n, -1), np.full(n, -1), np.full(n, np.nan))
+
+    @classmethod
+    def blade(cls, names: Sequence[str], families: Sequence[str], position_m: Sequence[float]) -> Dofs:
+        """The DOFs of one blade, named without the blade prefix (blade_dof 0, 1, ...)."""
+        n = len(names)
+        return cls(tuple(names), tuple(families), np.zeros(n, dtype=int), np.arange(n), np.asarray(position_m, float))
+
+    def on_blades(self, n_blades: int) -> Dofs:
+        """``n_blades`` copies of this one-blade table, labelled ``b1.NAME`` ... ``bN.NAME``."""
+        n = len(self)
+        return Dofs(tuple(f"b{k + 1}.{name}" for k in range(n_blades) for name in self.labels),
+                    self.families * n_blades, np.repeat(np.arange(n_blades), n), np.tile(self.blade_dof, n_blades),
+                    np.tile(self.position_m, n_blades))
+
+
+@dataclass(frozen=True, eq=False)
 class LinearSystem:
     """M q'' + D q' + K q = 0 with labelled DOFs (see module docstring)."""
 
     M: np.ndarray
     D: np.ndarray
     K: np.ndarray
-    dof_labels: tuple[str, ...]
-    dof_family: tuple[str, ...]
-    blade_index: np.ndarray
-    blade_dof: np.ndarray
-    dof_position_m: np.ndarray
+    dofs: Dofs
     omega_rad_s: float = 0.0
     blade_azimuths_rad: tuple[float, ...] = ()
     meta: dict[str, Any] = field(default_factory=dict)
@@ -55,14 +102,14 @@ class LinearSystem:
                 raise ValueError(f"{name} has shape {a.shape}, expected ({n}, {n})")
             if not np.all(np.isfinite(a)):
                 raise ValueError(f"{name} contains NaN or inf")
-        for name in ("dof_labels", "dof_family", "blade_index", "blade_dof", "dof_position_m"):
-            if len(getattr(self, name)) != n:
-                raise ValueError(f"{name} has {len(getattr(self, name))} entries, expected {n}")
-        bad = set(self.dof_family) - set(FAMILIES)
-        if bad:
-            raise ValueError(f"unknown DOF families {sorted(bad)}; allowed {FAMILIES}")
-        if len(set(self.dof_labels)) != n:
-            raise ValueError("DOF labels are not unique")
+        if len(self.dofs) != n:
+            raise ValueError(f"the DOF table has {len(self.dofs)} entries, expected {n}")
+
+    dof_labels = property(lambda self: self.dofs.labels, doc="unique DOF names (Dofs.labels)")
+    dof_family = property(lambda self: self.dofs.families, doc="DOF families (Dofs.families)")
+    blade_index = property(lambda self: self.dofs.blade_index, doc="blade of every DOF, -1 fixed frame")
+    blade_dof = property(lambda self: self.dofs.blade_dof, doc="index of a blade DOF within its blade")
+    dof_position_m = property(lambda self: self.dofs.position_m, doc="radius of a blade DOF (m)")
 
     @property
     def n_dof(self) -> int:
@@ -99,34 +146,19 @@ class LinearSystem:
         return A
 
     def save(self, path: str) -> None:
-        """Write M, D, K and the DOF tables to an ``.npz`` file."""
+        """Write M, D, K and the DOF table to an ``.npz`` file."""
+        d = self.dofs
         np.savez_compressed(
-            path,
-            M=self.M,
-            D=self.D,
-            K=self.K,
-            dof_labels=np.array(self.dof_labels),
-            dof_family=np.array(self.dof_family),
-            blade_index=self.blade_index,
-            blade_dof=self.blade_dof,
-            dof_position_m=self.dof_position_m,
-            omega_rad_s=self.omega_rad_s,
-            blade_azimuths_rad=np.array(self.blade_azimuths_rad),
+            path, M=self.M, D=self.D, K=self.K, dof_labels=np.array(d.labels), dof_family=np.array(d.families),
+            blade_index=d.blade_index, blade_dof=d.blade_dof, dof_position_m=d.position_m,
+            omega_rad_s=self.omega_rad_s, blade_azimuths_rad=np.array(self.blade_azimuths_rad),
         )
 
     @classmethod
     def load(cls, path: str) -> LinearSystem:
         """Read a system written by :meth:`save`."""
         d = np.load(path)
-        return cls(
-            M=d["M"],
-            D=d["D"],
-            K=d["K"],
-            dof_labels=tuple(str(s) for s in d["dof_labels"]),
-            dof_family=tuple(str(s) for s in d["dof_family"]),
-            blade_index=d["blade_index"],
-            blade_dof=d["blade_dof"],
-            dof_position_m=d["dof_position_m"],
-            omega_rad_s=float(d["omega_rad_s"]),
-            blade_azimuths_rad=tuple(float(a) for a in d["blade_azimuths_rad"]),
-        )
+        dofs = Dofs(tuple(str(s) for s in d["dof_labels"]), tuple(str(s) for s in d["dof_family"]),
+                    d["blade_index"], d["blade_dof"], d["dof_position_m"])
+        return cls(M=d["M"], D=d["D"], K=d["K"], dofs=dofs, omega_rad_s=float(d["omega_rad_s"]),
+                   blade_azimuths_rad=tuple(float(a) for a in d["blade_azimuths_rad"]))

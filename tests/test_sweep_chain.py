@@ -24,7 +24,7 @@ from threadpoolctl import threadpool_limits
 
 from h9 import config
 from h9.config import ConfigError
-from h9.linear import LinearSystem
+from h9.linear import Dofs, LinearSystem
 from h9.sweep import campbell, grid, load_study, parse_sets, parse_speeds, parse_values, write
 from h9.sweep.cache import Cache
 from h9.sweep.executors import RunStats, run_tasks
@@ -53,9 +53,7 @@ def chain(cfg: config.ModelConfig, speed_hz: float) -> LinearSystem:
     eye = np.eye(n)
     return LinearSystem(
         M=np.kron(eye, m), D=np.kron(eye, d), K=np.kron(eye, k),
-        dof_labels=tuple(f"b{b + 1}.{q}" for b in range(n) for q in ("flap", "lag", "torsion")),
-        dof_family=("F", "L", "T") * n, blade_index=np.repeat(np.arange(n), 3),
-        blade_dof=np.tile(np.arange(3), n), dof_position_m=np.tile([1.0, 1.0, 1.0], n),
+        dofs=Dofs.blade(("flap", "lag", "torsion"), ("F", "L", "T"), [1.0, 1.0, 1.0]).on_blades(n),
         omega_rad_s=TWO_PI * speed_hz, blade_azimuths_rad=tuple(TWO_PI * b / n for b in range(n)),
     )
 

@@ -16,6 +16,7 @@ labels; blade DOF ``b{k}.REST`` becomes ``coll.REST``, ``cyc{m}c.REST``, ``cyc{m
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Literal
 
 import numpy as np
@@ -151,9 +152,8 @@ def mbc_system(system: LinearSystem, check: bool = True) -> LinearSystem:
                              "the blades are not identical: use floquet")
     labels, harm = _labels(system)
     meta = {**system.meta, "analysis": "mbc", "mbc_harmonic": harm, "mbc_time_variance": variance}
-    return system.with_matrices(
-        Mz, Dz, Kz, dof_labels=labels, blade_index=np.full(system.n_dof, -1), meta=meta, at_azimuth=None
-    )
+    dofs = dataclasses.replace(system.dofs, labels=labels, blade_index=np.full(system.n_dof, -1))
+    return system.with_matrices(Mz, Dz, Kz, dofs=dofs, meta=meta, at_azimuth=None)
 
 
 def _harmonic_groups(z_system: LinearSystem) -> tuple[np.ndarray, list[tuple[int, np.ndarray, np.ndarray]]]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from h9.linear import FAMILIES, LinearSystem
+from h9.linear import FAMILIES, Dofs, LinearSystem
 from h9.modes import solve
 
 
@@ -27,9 +27,9 @@ def blade_modes(system: LinearSystem, n_modes: int) -> tuple[np.ndarray, np.ndar
     idx = np.flatnonzero(bi == 0)
     idx = idx[np.argsort(np.asarray(system.blade_dof)[idx])]
     M, D, K = (a[np.ix_(idx, idx)] for a in (system.M, system.D, system.K))
-    blade = LinearSystem(M=M, D=D, K=K, dof_labels=tuple(str(i) for i in idx),
-                         dof_family=tuple(np.asarray(system.dof_family)[idx]), blade_index=np.zeros(len(idx)),
-                         blade_dof=np.arange(len(idx)), dof_position_m=np.full(len(idx), np.nan))
+    blade = LinearSystem(M=M, D=D, K=K, dofs=Dofs.blade(tuple(str(i) for i in idx),
+                                                         tuple(np.asarray(system.dof_family)[idx]),
+                                                         np.full(len(idx), np.nan)))
     shapes = solve(blade, min(n_modes, len(idx)), method="dense").shapes
     raw = np.hstack([shapes.real, shapes.imag])
     L = np.linalg.cholesky(0.5 * (M + M.T))
@@ -55,21 +55,17 @@ def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
     n_b, r = system.n_blades, phi.shape[1]
     basis = np.zeros((system.n_dof, len(fixed) + n_b * r))
     basis[fixed, np.arange(len(fixed))] = 1.0
-    labels = [system.dof_labels[i] for i in fixed]
     for k in range(n_b):
         rows = np.array([np.flatnonzero((bi == k) & (bd == j))[0] for j in order_dof])
         cols = len(fixed) + k * r + np.arange(r)
         basis[np.ix_(rows, cols)] = phi
-        labels += [f"b{k + 1}.m{j + 1}" for j in range(r)]
+    dofs = (Dofs.fixed([system.dof_labels[i] for i in fixed], [system.dof_family[i] for i in fixed])
+            + Dofs.blade([f"m{j + 1}" for j in range(r)], fam, np.full(r, np.nan)).on_blades(n_b))
 
     def project(s: LinearSystem) -> LinearSystem:
         B = basis
         return LinearSystem(
-            M=B.T @ s.M @ B, D=B.T @ s.D @ B, K=B.T @ s.K @ B, dof_labels=tuple(labels),
-            dof_family=tuple([system.dof_family[i] for i in fixed] + list(fam) * n_b),
-            blade_index=np.concatenate([np.full(len(fixed), -1), np.repeat(np.arange(n_b), r)]),
-            blade_dof=np.concatenate([np.full(len(fixed), -1), np.tile(np.arange(r), n_b)]),
-            dof_position_m=np.full(len(labels), np.nan), omega_rad_s=s.omega_rad_s,
+            M=B.T @ s.M @ B, D=B.T @ s.D @ B, K=B.T @ s.K @ B, dofs=dofs, omega_rad_s=s.omega_rad_s,
             blade_azimuths_rad=s.blade_azimuths_rad,
             meta={**s.meta, "reduced_blade_modes": r, "full_n_dof": s.n_dof, "reduction_basis": B},
             at_azimuth=None if s.at_azimuth is None else (lambda psi: project(s.at_azimuth(psi))),

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from h9.linear import Dofs
 from h9.mbs.tree import Joint
 
 ROUND_OFF = 1e-13
@@ -44,11 +45,8 @@ class Coordinates:
     """S = T^-1 (q = S p), sparse"""
     forward: np.ndarray
     """T"""
-    labels: tuple[str, ...]
-    families: tuple[str, ...]
-    blade_index: np.ndarray
-    blade_dof: np.ndarray
-    position_m: np.ndarray
+    dofs: Dofs
+    """the physical coordinates' DOF table"""
 
     def transform(self, A: np.ndarray, banded: bool = True) -> np.ndarray:
         """S^T A S (for M, D, K); with ``banded`` (undeformed reference state) round-off is dropped."""
@@ -107,4 +105,4 @@ def physical(joints: list[Joint], free: list[int], frames: dict[int, np.ndarray]
                 families[r] = family
                 blade_dof[r] = 4 * s + c
                 position[r] = radius
-    return Coordinates(sp.csr_matrix(S), T, tuple(labels), tuple(families), blade_index, blade_dof, position)
+    return Coordinates(sp.csr_matrix(S), T, Dofs(tuple(labels), tuple(families), blade_index, blade_dof, position))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import scipy.linalg as sla
 
 from h9.config import ModelConfig
@@ -34,16 +33,11 @@ def blades_on_fixed_hub(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     bm = rotor_blade(cfg)
     M, D, K = bm.at(omega)
     n = cfg.rotor.n_blades
-    nb = len(bm.dof_names)
     return LinearSystem(
         M=sla.block_diag(*[M] * n),
         D=sla.block_diag(*[D] * n),
         K=sla.block_diag(*[K] * n),
-        dof_labels=tuple(f"b{k + 1}.{name}" for k in range(n) for name in bm.dof_names),
-        dof_family=bm.dof_family * n,
-        blade_index=np.repeat(np.arange(n), nb),
-        blade_dof=np.tile(np.arange(nb), n),
-        dof_position_m=np.tile(bm.dof_position_m, n),
+        dofs=bm.dofs.on_blades(n),
         omega_rad_s=omega,
         blade_azimuths_rad=blade_azimuths(cfg),
         meta={"model": cfg.name, "method": "fem", "n_elements": len(bm.node_x) - 1,

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from h9.config import BladeConfig
+from h9.linear import Dofs
 from h9.structure.beam import NODE_DOFS, element_matrices
 from h9.structure.sections import breakpoints, centrifugal_tension, section_at, translational_only
 
@@ -59,9 +60,8 @@ class BladeMatrices:
     K0: np.ndarray
     Kw: np.ndarray
     KN: np.ndarray
-    dof_names: tuple[str, ...]
-    dof_family: tuple[str, ...]
-    dof_position_m: np.ndarray
+    dofs: Dofs
+    """one blade's DOF table (names without the blade prefix)"""
     node_x: np.ndarray
     T: np.ndarray
     full_M: np.ndarray
@@ -173,9 +173,7 @@ def blade_matrices(
         K0=reduce(K0),
         Kw=reduce(Kw),
         KN=reduce(KN),
-        dof_names=tuple(names),
-        dof_family=tuple(families),
-        dof_position_m=np.array(positions),
+        dofs=Dofs.blade(names, families, positions),
         node_x=x,
         T=T,
         full_M=M,

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from h9.config import ModelConfig
-from h9.linear import LinearSystem
+from h9.linear import Dofs, LinearSystem
 from h9.rigid_body import principal_axes, rigid_body_mass, skew
 from h9.structure.assembly import blade_azimuths, rotor_blade
 from h9.structure.blade import BladeMatrices
@@ -128,7 +128,7 @@ class HelicopterModel:
         self.bm = rotor_blade(cfg)
         self.fields = _blade_fields(self.bm)
         self.A_d, self.A_t = hub_maps(cfg)
-        self.nb = len(self.bm.dof_names)
+        self.nb = len(self.bm.dofs)
         self.n_blades = cfg.rotor.n_blades
         self.n = NF + self.n_blades * self.nb
         self._constant_parts()
@@ -297,17 +297,12 @@ class HelicopterModel:
         D = Md + C - C.T + self.G_tail
         K = Cd - E + self.KV
         M = 0.5 * (M + M.T)
-        nb, n_bl = self.nb, self.n_blades
-        labels = FIXED_LABELS + tuple(f"b{k + 1}.{name}" for k in range(n_bl) for name in self.bm.dof_names)
+        n_bl = self.n_blades
         return LinearSystem(
             M=M,
             D=D,
             K=K,
-            dof_labels=labels,
-            dof_family=FIXED_FAMILY + self.bm.dof_family * n_bl,
-            blade_index=np.r_[-np.ones(NF, dtype=int), np.repeat(np.arange(n_bl), nb)],
-            blade_dof=np.r_[-np.ones(NF, dtype=int), np.tile(np.arange(nb), n_bl)],
-            dof_position_m=np.r_[np.full(NF, np.nan), np.tile(self.bm.dof_position_m, n_bl)],
+            dofs=Dofs.fixed(FIXED_LABELS, FIXED_FAMILY) + self.bm.dofs.on_blades(n_bl),
             omega_rad_s=self.omega,
             blade_azimuths_rad=tuple(psi1 + 2.0 * math.pi * k / n_bl for k in range(n_bl)),
             meta={"model": self.cfg.name, "method": "fem", "n_elements": len(self.bm.node_x) - 1,

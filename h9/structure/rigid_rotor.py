@@ -27,7 +27,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from h9.config import HubSupportConfig, ModelConfig, RigidBladeConfig
-from h9.linear import LinearSystem
+from h9.linear import Dofs, LinearSystem
 
 
 def coleman_system(
@@ -74,11 +74,9 @@ def coleman_system(
         M=M,
         D=D,
         K=K,
-        dof_labels=("hub.x", "hub.y", *(f"b{k + 1}.lag_hinge" for k in range(n))),
-        dof_family=("U", "U", *("L",) * n),
-        blade_index=np.array([-1, -1, *range(n)]),
-        blade_dof=np.array([-1, -1, *[0] * n]),
-        dof_position_m=np.array([np.nan, np.nan, *(b.hinge_offset_m for b in blades)]),
+        dofs=Dofs.fixed(("hub.x", "hub.y"), ("U", "U")) + Dofs(
+            tuple(f"b{k + 1}.lag_hinge" for k in range(n)), ("L",) * n, np.arange(n), np.zeros(n, dtype=int),
+            np.array([b.hinge_offset_m for b in blades])),
         omega_rad_s=float(omega_rad_s),
         blade_azimuths_rad=tuple(float(a) for a in psi),
         meta={"model": name, "method": "fem", "kind": "ground_resonance"},

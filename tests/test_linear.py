@@ -1,0 +1,51 @@
+"""LinearSystem and its DOF table: construction, validation, save/load."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from h9 import build, config
+from h9.linear import Dofs, LinearSystem
+
+
+def test_dof_table_of_a_rotor_on_a_fuselage():
+    """Fixed DOFs first, then n copies of one blade's table with the blade prefix and indices."""
+    blade = Dofs.blade(("n1.w", "n1.v", "flap_hinge"), ("F", "L", "F"), [1.0, 1.0, 0.25])
+    dofs = Dofs.fixed(("fus.x", "susp.alpha"), ("R", "U")) + blade.on_blades(3)
+    assert len(dofs) == 2 + 9
+    assert dofs.labels[:4] == ("fus.x", "susp.alpha", "b1.n1.w", "b1.n1.v") and dofs.labels[-1] == "b3.flap_hinge"
+    np.testing.assert_array_equal(dofs.blade_index, [-1, -1, 0, 0, 0, 1, 1, 1, 2, 2, 2])
+    np.testing.assert_array_equal(dofs.blade_dof, [-1, -1, 0, 1, 2, 0, 1, 2, 0, 1, 2])
+    assert np.isnan(dofs.position_m[:2]).all() and dofs.position_m[-1] == 0.25
+    assert dofs.families == ("R", "U") + ("F", "L", "F") * 3
+
+
+@pytest.mark.parametrize("bad, message", [
+    (dict(families=("F", "X")), "unknown DOF families"),
+    (dict(labels=("a", "a")), "not unique"),
+    (dict(position_m=np.zeros(3)), "position_m has 3 entries"),
+])
+def test_dof_table_refuses_inconsistent_columns(bad, message):
+    cols = dict(labels=("a", "b"), families=("F", "L"), blade_index=np.zeros(2), blade_dof=np.arange(2),
+                position_m=np.zeros(2))
+    with pytest.raises(ValueError, match=message):
+        Dofs(**{**cols, **bad})
+
+
+def test_system_refuses_a_table_of_the_wrong_size_and_nan():
+    dofs = Dofs.fixed(("a", "b"), ("R", "R"))
+    with pytest.raises(ValueError, match="DOF table has 2 entries, expected 3"):
+        LinearSystem(np.eye(3), np.zeros((3, 3)), np.eye(3), dofs)
+    with pytest.raises(ValueError, match="K contains NaN"):
+        LinearSystem(np.eye(2), np.zeros((2, 2)), np.diag([1.0, np.nan]), dofs)
+
+
+def test_save_and_load_round_trip(tmp_path):
+    system = build.linear_system(config.load("blade_articulated"), 6.0)
+    system.save(str(tmp_path / "blade.npz"))
+    back = LinearSystem.load(str(tmp_path / "blade.npz"))
+    for name in ("M", "D", "K", "blade_index", "blade_dof", "dof_position_m"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(system, name))
+    assert back.dof_labels == system.dof_labels and back.dof_family == system.dof_family
+    assert back.omega_rad_s == system.omega_rad_s and back.blade_azimuths_rad == system.blade_azimuths_rad
