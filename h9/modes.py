@@ -120,7 +120,8 @@ def eigen_sparse(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     op = spla.LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
     k = min(2 * n_modes + 2, 2 * n - 2)
     ncv = min(2 * n, max(min(2 * k + 1, k + 80), 40))  # k + 80 Krylov vectors: 30% faster than 2k at k = 122
-    mu, vec = spla.eigs(op, k=k, which="LM", tol=1e-12, ncv=ncv)
+    v0 = np.random.default_rng(0).standard_normal(2 * n)  # fixed start: the same modes on every run
+    mu, vec = spla.eigs(op, k=k, which="LM", tol=1e-12, ncv=ncv, v0=v0)
     lam = sigma + 1.0 / mu
     return lam, vec[:n]
 
@@ -189,15 +190,19 @@ def _normalise(vec: np.ndarray) -> np.ndarray:
 
 
 def _separate_degenerate(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray:
-    """Within clusters of equal eigenvalues pick the basis that separates the DOF families best.
+    """Within clusters of equal eigenvalues pick a basis that does not depend on the solver's round-off.
 
     A weighted family-energy matrix sum_f w_f V^H M_ff V is diagonalised against V^H M V; when the
     cluster spans pure-family motions (a flap and a lag hinge mode at zero speed) this recovers them.
+    Where that leaves a sub-cluster undecided (the cos/sin pair of a multiblade mode of identical
+    blades: equal family shares), blade 1's kinetic energy decides it the same way.
     """
     if vec.shape[1] < 2:
         return vec
     vec = vec.copy()
     fam = np.asarray(sys.dof_family)
+    weights = [(float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
+    blade1 = np.asarray(sys.blade_index) == 0
     scale = np.maximum(np.abs(lam), ZERO_RAD_S)
     i = 0
     while i < len(lam):
@@ -205,23 +210,44 @@ def _separate_degenerate(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) ->
         while j < len(lam) and abs(lam[j] - lam[i]) <= 1e-7 * scale[i]:
             j += 1
         if j - i > 1:
-            V = vec[:, i:j]
-            MV = sys.M @ V
-            G = V.conj().T @ MV
-            W = np.zeros_like(G)
-            for w, f in enumerate(FAMILIES, start=1):
-                sel = fam == f
-                if sel.any():
-                    W += w * (V[sel].conj().T @ (sys.M[np.ix_(sel, sel)] @ V[sel]))
-            G = 0.5 * (G + G.conj().T)
-            W = 0.5 * (W + W.conj().T)
-            try:
-                _, C = sla.eigh(W, G)
-                vec[:, i:j] = V @ C
-            except np.linalg.LinAlgError:
-                pass
+            V, d = _diagonalise(sys.M, vec[:, i:j], weights)
+            if blade1.any():
+                V = _split_ties(sys.M, V, d, [(1.0, blade1)])
+            vec[:, i:j] = V
         i = j
     return vec
+
+
+Weights = list[tuple[float, np.ndarray]]
+"""(weight, DOF mask) pairs of a kinetic-energy form sum_w w x_s^H M_ss x_s."""
+
+
+def _diagonalise(M: np.ndarray, V: np.ndarray, weights: Weights) -> tuple[np.ndarray, np.ndarray]:
+    """Basis of span(V) that diagonalises sum_w w V_s^H M_ss V_s against V^H M V, and its eigenvalues."""
+    G = V.conj().T @ (M @ V)
+    W = np.zeros_like(G)
+    for w, sel in weights:
+        W += w * (V[sel].conj().T @ (M[np.ix_(sel, sel)] @ V[sel]))
+    try:
+        d, C = sla.eigh(0.5 * (W + W.conj().T), 0.5 * (G + G.conj().T))
+    except np.linalg.LinAlgError:
+        return V, np.arange(V.shape[1], dtype=float)
+    return V @ C, d
+
+
+def _split_ties(M: np.ndarray, V: np.ndarray, d: np.ndarray, weights: Weights) -> np.ndarray:
+    """Re-diagonalise, by ``weights``, the groups of columns whose values ``d`` are equal."""
+    V = V.copy()
+    tol = 1e-6 * max(1.0, float(np.max(np.abs(d))))
+    i = 0
+    while i < len(d):
+        j = i + 1
+        while j < len(d) and d[j] - d[i] <= tol:
+            j += 1
+        if j - i > 1:
+            V[:, i:j] = _diagonalise(M, V[:, i:j], weights)[0]
+        i = j
+    return V
 
 
 def family_energy(sys: LinearSystem, vec: np.ndarray) -> np.ndarray:

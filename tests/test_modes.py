@@ -55,3 +55,23 @@ def test_mac_of_a_mode_with_itself_and_others(blade):
     m = modes.mac(md.shapes, md.shapes)
     assert np.allclose(np.diag(m), 1.0)
     assert m.shape == (6, 6) and np.all(m <= 1.0 + 1e-12)
+
+
+def test_degenerate_pairs_get_one_basis_whatever_the_solver_returns():
+    """The cos/sin pairs of the H9's cyclic and reactionless modes are exact doubles: any basis of the
+    pair is an eigenbasis. Rotating it by a random unitary and separating again gives the same two
+    shapes (MAC 1 column by column), so sweeps do not depend on the eigen-solver's round-off."""
+    system = linear_system(config.load("h9"), 6.0)
+    solved = modes.solve(system, 40)
+    lam = solved.eigenvalues
+    pairs = [i for i in range(len(lam) - 1) if abs(lam[i + 1] - lam[i]) <= 1e-7 * abs(lam[i]) and abs(lam[i]) > 1.0]
+    assert len(pairs) >= 5  # the reactionless pairs below 40 modes
+    rng = np.random.default_rng(1)
+    for i in pairs:
+        q, _ = np.linalg.qr(rng.standard_normal((2, 2)) + 1j * rng.standard_normal((2, 2)))
+        mixed = solved.shapes.copy()
+        mixed[:, i:i + 2] = mixed[:, i:i + 2] @ q
+        again = modes._separate_degenerate(system, lam, mixed)[:, i:i + 2]
+        np.testing.assert_allclose(np.diag(modes.mac(again, solved.shapes[:, i:i + 2])), 1.0, atol=1e-9)
+    first, second = modes.solve(system, 40), modes.solve(system, 40)
+    np.testing.assert_array_equal(first.shapes, second.shapes)
