@@ -86,3 +86,13 @@ def test_reduced_sweep_tracks_in_full_coordinates():
         assert a["mac"] > 0.99
     with pytest.raises(NotApplicable, match="MBC"):
         campbell(cfg, speeds, analysis="mbc", blade_modes=3, progress=False)
+
+
+def test_frozen_h9_sweep_is_reproducible_across_processes():
+    """2.3-2.7 Hz, where the reactionless flap and lag pairs cross near 14 Hz: one process and two worker
+    processes give the same tracks row for row (exact doubles get one basis; ARPACK a fixed start)."""
+    cfg = config.load("h9")
+    speeds = [2.3, 2.4, 2.5, 2.6, 2.7]
+    one, two = (campbell(cfg, speeds, n_modes=45, jobs=jobs, progress=False).cases[0].rows() for jobs in (1, 2))
+    assert len(one) >= 45 * len(speeds)
+    assert one == two
