@@ -10,6 +10,7 @@ import argparse
 import csv
 import io
 import json
+import math
 import re
 import sys
 from collections.abc import Sequence
@@ -53,6 +54,25 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
                    help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
 
 
+def _speed_hz(text: str) -> float:
+    """argparse type of a rotor speed: a finite number >= 0 (Hz)."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 Hz, got {text!r}")
+    return value
+
+
+def _positive_hz(text: str) -> float:
+    """argparse type of a frequency limit: a finite number > 0 (Hz)."""
+    value = _speed_hz(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError(f"must be > 0 Hz, got {text!r}")
+    return value
+
+
 def _add_label_rule(p: argparse.ArgumentParser, what: str) -> None:
     p.add_argument("--labels", choices=LABEL_RULES, default="paper",
                    help=f"{what}: the paper's (largest energy share, default) or conserved (family counts of "
@@ -74,8 +94,6 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
 
-    if args.speed < 0:
-        raise UsageError(f"--speed must be >= 0 Hz, got {args.speed:g}")
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
     cfg = config.load(args.model, _overrides(args.set))
@@ -201,8 +219,8 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.build import linear_system
     from h9.plots import mode_shape_files
 
-    if args.speed < 0 or args.mode < 1 or args.frames < 2:
-        raise UsageError("--speed must be >= 0 Hz, --mode a positive integer and --frames at least 2")
+    if args.mode < 1 or args.frames < 2:
+        raise UsageError("--mode must be a positive integer and --frames at least 2")
     cfg = config.load(args.model, _overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
     modes = analyse(system, args.analysis, n_modes=args.mode + 4 if system.n_dof > 600 else None)
@@ -225,7 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_model_options(p)
     p.add_argument("--frame", choices=FRAMES, default="fixed",
                    help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
-    p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz (default 0)")
+    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
     p.add_argument("--n", type=int, default=None,
                    help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table")
@@ -253,8 +271,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--follow", choices=("label", "shape"), default="label",
                    help="a track keeps one label, handed over between branches at veerings (label, default), "
                         "or is one continuous eigenvalue branch (shape)")
-    p.add_argument("--operating-speed", type=float, default=6.0, help="rotor speed marked in the fans (Hz)")
-    p.add_argument("--fmax", type=float, default=None, help="upper frequency limit of the fans (Hz)")
+    p.add_argument("--operating-speed", type=_speed_hz, default=6.0, help="rotor speed marked in the fans (Hz)")
+    p.add_argument("--fmax", type=_positive_hz, default=None, help="upper frequency limit of the fans (Hz)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_label_rule(p, "the label column")
     _add_blade_modes(p)
@@ -262,7 +280,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
     _add_model_options(p)
-    p.add_argument("--speed", type=float, default=0.0, help="main-rotor speed n in Hz")
+    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz")
     p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
     p.add_argument("--out", default="mode_shape", help="output directory")
     p.add_argument("--frames", type=int, default=24, help="frames of the animation")
@@ -278,7 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--alpha-c", dest="alpha_c", choices=("report", "uniform"), default="report",
                    help="alpha_c forcing: report (reproduces Appendix C) or uniform (inflow -mu alpha_c, Table 1)")
     p.add_argument("--model", help="instead of the report's uniform blade: the blade of this model file, own modes")
-    p.add_argument("--speed", type=float, default=None, help="main-rotor speed in Hz (with --model)")
+    p.add_argument("--speed", type=_speed_hz, default=None, help="main-rotor speed in Hz (with --model)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model value (with --model)")
     p.add_argument("--format", choices=("json", "csv"), default="json")
     p._negative_number_matcher = re.compile(r"^-(inf|\d|\.\d)")  # LIST values such as -inf or -1.1:0.8:0.1

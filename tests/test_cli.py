@@ -88,3 +88,14 @@ def test_floquet_on_the_h9_with_reduced_blades(capsys):
         if b["frequency_hz"] > 0.1:
             assert a["frequency_hz"] == pytest.approx(b["frequency_hz"], rel=1e-6)
             assert a["damping_ratio"] == pytest.approx(b["damping_ratio"], abs=1e-6)
+
+
+@pytest.mark.parametrize("argv", [
+    ["modes", "blade_articulated", "--speed", "nan"], ["modes", "blade_articulated", "--speed", "-1"],
+    ["modes", "h9", "--speed", "inf"], ["mode-shape", "blade_articulated", "--speed", "fast"],
+    ["campbell", "blade_articulated", "--speeds", "0:1:1", "--fmax", "0"],
+    ["flap", "--model", "blade_articulated", "--speed", "nan", "--mu", "0.1"],
+])
+def test_bad_speeds_are_one_line_exit_2(capsys, argv):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and "Hz" in err and "Traceback" not in err
