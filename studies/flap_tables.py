@@ -6,6 +6,9 @@ blank where the report is unreadable), plus ``tables.md``: the criteria of issue
 them, the diagnostics of the remaining differences (section "Remaining differences and their causes"), the
 sensitivity to harmonics N and modes J, and the timing of a full table (the benchmark; ``--timing`` runs
 only that, best of 3, on an otherwise idle core).
+
+It also writes h9's predictions for the withheld Tables 26-49 (gamma = 10, same model, no reference values)
+to ``results/flap/gamma10/`` (``table_NN_h9.csv`` and a README); ``--gamma10`` runs only that step.
 """
 
 from __future__ import annotations
@@ -21,13 +24,13 @@ import numpy as np
 
 from h9.flap import Aerodynamics, blade_modes, solve, tables
 from h9.flap.aero import periodic_coefficients
-from h9.flap.api import reproduce
+from h9.flap.api import reproduce, reproduce_all
 from h9.flap.blade import FlapModes
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "flap"
 
 
-def _write(path: Path, t: tables.Table, values: np.ndarray) -> None:
+def _write(path: Path, t: tables.Grid, values: np.ndarray) -> None:
     with path.open("w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow([t.row_name, *[f"mu={m:.1f}" for m in t.mu]])
@@ -307,6 +310,80 @@ def diagnostics() -> list[str]:
     return out
 
 
+def gamma10() -> float:
+    """Write h9's predictions for Tables 26-49 (gamma = 10) to results/flap/gamma10/; returns the seconds taken.
+
+    Checks that the P = inf rows (no flapping: gamma drops out) equal those of Tables 2-13 with gamma = 5.
+    """
+    out = OUT / "gamma10"
+    out.mkdir(parents=True, exist_ok=True)
+    grids = [tables.grid(n) for n in tables.WITHHELD]
+    t0 = time.perf_counter()
+    values = reproduce_all(grids)
+    seconds = time.perf_counter() - t0
+    for g, v in zip(grids, values):
+        _write(out / f"table_{g.number:02d}_h9.csv", g, v)
+    p_grids = [g for g in grids if g.row_name == "P"]
+    no_flapping = [replace(g, gamma=5.0, rows=g.rows[-1:]) for g in p_grids]
+    deviation = max(float(np.max(np.abs(v[-1] - v5[0])))
+                    for v, v5 in zip(values, reproduce_all(no_flapping)))
+    if deviation > 1e-12:
+        raise AssertionError(f"P = inf rows depend on gamma: {deviation:.1e}")
+    ref = {g.number: (OUT / f"table_{g.number - len(tables.WITHHELD):02d}_h9.csv").read_text().splitlines()[-1]
+           for g in p_grids}
+    same_text = all((out / f"table_{n:02d}_h9.csv").read_text().splitlines()[-1] == line for n, line in ref.items())
+    radius = {(g.row_name, float(row), float(mu)): floquet_radius(
+        blade_modes.uniform_cantilever(float(row) if g.row_name == "P" else 1.15), g.gamma, float(mu),
+        0.0 if g.row_name == "P" else float(row)) for g in (grids[0], grids[12]) for row in g.rows[np.isfinite(g.rows)]
+        for mu in g.mu}
+    worst = max(radius, key=radius.__getitem__)
+    high = np.array(tables.MU) > 0.5
+    change = {}
+    for label, options in (("N = 4", {"n_harmonics": 4}), ("J = 3", {"n_modes": 3})):
+        d = np.array([np.abs(a - v) for a, v in zip(reproduce_all(grids, **options), values)])
+        n, i, k = np.unravel_index(np.argmax(np.where(high, d, -1.0)), d.shape)
+        change[label] = (f"{d[..., ~high].max():.5f} at mu <= 0.5, {d[n, i, k]:.4f} at mu > 0.5 (Table "
+                         f"{grids[n].number}, {grids[n].row_name} = {grids[n].rows[i]:g}, mu = {grids[n].mu[k]:.1f})")
+    listing = [f"| {g.number} | {g.quantity} | {g.row_name} | {g.number - len(tables.WITHHELD)} |" for g in grids]
+    text = ["# h9's predictions for NASA TN D-7856 Tables 26-49 (Lock number gamma = 10)", "",
+            "The report's Tables 26-49 are withheld from this project: no value of theirs was used, and nothing "
+            "here is compared with them. These are h9's predictions on the report's grid with the unchanged "
+            "gamma = 5 model of Tables 2-25 (`../tables.md`): the report's Appendix C blade (uniform cantilever, "
+            "J = 2 rotating modes from h9's FE beam), N = 3 harmonics, IN = 32 azimuths, tip loss B = 0.97, full "
+            "reversed flow, theta_q2 = 0.16 theta_q1, and the alpha_c forcing mu sin(psi) U_T / 2 as for "
+            "gamma = 5. Only gamma changes; no option was tuned.", "",
+            "Files: `table_NN_h9.csv`, the format of `../table_NN_h9.csv` (derivatives per rad, per blade, "
+            "C / (sigma a), 5 decimals; columns mu = 0.0 ... 1.0). Tables 26-37: rows P = 1.00 ... 5.00, inf "
+            "(first flap frequency per rev) with theta_q = 0. Tables 38-49: rows theta_q1 = 0.5 ... -1.2 (step "
+            "0.1), -1.4, -2, -3, -10, -inf with P = 1.15. The layout is `h9.flap.tables.grid` (constants from "
+            "the report's Appendix C).", "",
+            "| table | quantity | rows | gamma = 5 counterpart |", "|---|---|---|---|", *listing, "",
+            "Checks made when generating:", "",
+            "* P = inf rows (Tables 26-37): without flapping the loads follow from the prescribed pitch and "
+            "inflow alone, and gamma (the ratio of aerodynamic to inertial flap forces) drops out. They equal "
+            f"the gamma = 5 rows of Tables 2-13: largest difference {deviation:.1e}, and the written rows are "
+            + ("identical" if same_text else "NOT identical") + " to the last rows of `../table_02_h9.csv` ... "
+            "`../table_13_h9.csv`.",
+            f"* Stability: the largest |Floquet multiplier| of the flap equations over all {len(radius)} cells of "
+            f"finite rows is {radius[worst]:.3f} ({worst[0]} = {worst[1]:g}, mu = {worst[2]:.1f}), so every "
+            "tabulated operating point " + ("is stable" if radius[worst] < 1 else "is NOT stable") + " (the "
+            "derivatives are those of a periodic steady response that exists).",
+            "* Truncation (the report's N = 3, J = 2 are kept): the largest change of any cell with "
+            + " and with ".join(f"{k} is {v}" for k, v in change.items())
+            + ".",
+            "* Caveats carried over from gamma = 5 (`../tables.md`): the theta_q = -inf rows of the alpha_c tables "
+            "(47-49) are h9's exact limit, which is not 0 (the gamma = 5 report printed 0 there in all tables); "
+            "on the way to theta_q = -inf at mu > 0.5 the high-gain pitch feedback makes the cells large and "
+            "erratic.", "",
+            "Regenerate: `OPENBLAS_NUM_THREADS=1 .venv/bin/python studies/flap_tables.py --gamma10` (this step "
+            "only; the full study runs it too). The timing is printed, not written here, so the files are "
+            "reproducible byte for byte."]
+    (out / "README.md").write_text("\n".join(text) + "\n")
+    print(f"Tables 26-49 (gamma = 10): {len(grids)} tables, {sum(v.size for v in values)} cells in {seconds:.2f} s; "
+          f"P = inf rows vs gamma = 5: {deviation:.1e}, CSV rows identical: {same_text}")
+    return seconds
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     times = timing()
@@ -373,6 +450,7 @@ def main() -> None:
     (OUT / "tables.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines[:9]))
     print(f"{len(gaps)} cells with mu <= 0.5 outside tolerance, {len(inf_gaps)} P = inf cells beyond 0.0001")
+    gamma10()
 
 
 if __name__ == "__main__":
@@ -380,5 +458,7 @@ if __name__ == "__main__":
         runs = [timing() for _ in range(3)]
         print(f"full table (23 x 11): cold {min(r['cold'] for r in runs):.2f} s, "
               f"modes cached {min(r['warm'] for r in runs):.2f} s (best of 3)")
+    elif sys.argv[1:] == ["--gamma10"]:  # only the predictions for the withheld Tables 26-49
+        gamma10()
     else:
         main()

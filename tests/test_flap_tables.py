@@ -10,6 +10,9 @@ exact shapes of a blade 0.005 higher in P remove most. The theta_q = -inf cells 
 printed as 0, but the exact limit is not 0: the alpha_c forcing ~ U_T cannot be cancelled by a pitch
 change ~ U_T^2 (the theta forcings can, and give 0).
 The test fails if a listed cell starts to agree or an unlisted one stops agreeing.
+
+Tables 26-49 (gamma = 10) are withheld: only their grid is tested, with checks of h9's predictions
+there that need no reference values (gamma drops out at P = inf; the rigid blade's Lock-number scaling).
 """
 
 from functools import cache
@@ -17,7 +20,9 @@ from functools import cache
 import numpy as np
 import pytest
 
-from h9.flap import Aerodynamics, derivatives, solve, tables
+from h9.flap import DERIVATIVES, Aerodynamics, derivatives, reproduce_all, solve, tables
+from h9.flap.blade import rigid_blade
+from h9.flap.blade_modes import uniform_cantilever
 
 KNOWN_GAPS = {
     (2, 1.04, 0.5), (2, 1.08, 0.5), (3, 1.08, 0.4), (3, 1.08, 0.5), (3, 1.12, 0.5), (5, 1.04, 0.4), (5, 1.04, 0.5),
@@ -110,3 +115,67 @@ def test_alpha_c_reading_decided_by_the_tables():
         res = derivatives([np.inf], [5.0], mu, aero=Aerodynamics(alpha_c=form))
         h = np.array([r["CT_alpha_c"] for r in res.records])
         assert (np.abs(h - printed).max() <= 1e-4) == close, (form, h, printed)
+
+
+def test_layout_constants_are_those_of_the_shipped_tables():
+    """QUANTITIES, MU and P_ROWS (written from the report's Appendix C) match Tables 2-13 and 14-25."""
+    for start in (2, 14):
+        assert tuple(tables.table(n).quantity for n in range(start, start + 12)) == tables.QUANTITIES
+    assert sorted(tables.QUANTITIES) == sorted(DERIVATIVES)
+    assert all(np.array_equal(tables.table(n).mu, tables.MU) for n in tables.numbers())
+    assert np.array_equal(tables.table(2).rows, tables.P_ROWS)
+
+
+def test_grid_of_the_withheld_tables():
+    """Tables 26-49: gamma = 10, the 12 quantities twice in the report's order, rows P then theta_q, no values."""
+    grids = [tables.grid(n) for n in range(26, 50)]
+    assert [g.number for g in grids] == list(tables.WITHHELD)
+    assert all(g.gamma == 10.0 and g.shape == (23, 11) and not isinstance(g, tables.Table) for g in grids)
+    assert [g.quantity for g in grids] == 2 * list(tables.QUANTITIES)
+    assert [g.row_name for g in grids] == 12 * ["P"] + 12 * ["theta_q"]
+    assert grids[0].fixed == {"theta_q": 0.0} and grids[12].fixed == {"P": 1.15}
+    assert all(np.array_equal(g.rows, tables.P_ROWS) for g in grids[:12])
+    q = grids[12].rows
+    assert all(np.array_equal(g.rows, q) for g in grids[12:])
+    assert np.allclose(q[:18], np.linspace(0.5, -1.2, 18), atol=1e-15) and q[5] == 0.0
+    assert list(q[18:]) == [-1.4, -2.0, -3.0, -10.0, -np.inf]
+    assert tables.grid(14) is tables.table(14)
+    for bad in (1, 50):
+        with pytest.raises(ValueError):
+            tables.grid(bad)
+
+
+def test_gamma_drops_out_without_flapping():
+    """P = inf (no flapping): the loads follow from the prescribed pitch and inflow alone, so the last rows of
+    Tables 26-37 (gamma = 10) equal those of Tables 2-13 (gamma = 5) to 1e-12. In hover CT_theta0 = B^3 / 6
+    at every P (theta_q = 0: steady coning changes no blade velocity), for gamma = 10 as for 5."""
+    h10 = reproduce_all([tables.grid(n) for n in range(26, 38)])
+    h5 = reproduce_all([tables.table(n) for n in range(2, 14)])
+    for a, b in zip(h10, h5):
+        assert np.abs(a[-1] - b[-1]).max() <= 1e-12
+    assert np.abs(h10[0][:, 0] - 0.97**3 / 6).max() < 1e-12
+
+
+@pytest.mark.parametrize("P,grows", [(1.15, False), (1.4, True)])
+def test_hover_cyclic_moments_follow_the_rigid_lock_number_scaling(P, grows):
+    """Hover, theta_q = 0, cyclic theta_c. Table 1's rigid spring-restrained blade: a1 = C / D, b1 = 1 / D with
+    C = 8 (P^2 - 1) / gamma, D = 1 + C^2, hub moments CL = -(C/16) b1, CM = -(C/16) a1. So CM / CL = C, halved
+    from gamma = 5 to 10, and |CL| ~ C / (1 + C^2) falls with gamma where C < 1 (P = 1.15: C = 0.58 -> 0.29 with
+    the tip loss, gamma B^4 for gamma) but rises where C > 1 at gamma = 5 (P = 1.4: C = 1.74 -> 0.87).
+
+    h9's rigid blade (B = 0.97) gives CM / CL = 8 (P^2 - 1) / (gamma B^4) to 1e-12. The elastic Appendix C blade
+    (the tables' model) must follow in sign and trend: CL, CM < 0, |CL| falling at P = 1.15 and rising at 1.4,
+    and CM / CL halving within 10 %. Not exactly: the bent mode's hub moment is not the spring moment times
+    flapping alone (its root inertia integral differs from its generalised mass); h9 gives 0.533 at P = 1.15
+    with J = 1 and J = 2 alike, so it is not the second mode."""
+    def lag(d: dict[str, float]) -> float:
+        return d["CM_theta_c"] / d["CL_theta_c"]
+
+    for g in (5.0, 10.0):
+        assert lag(solve(rigid_blade(P), g, 0.0).derivatives()) == pytest.approx(
+            8 * (P**2 - 1) / (g * 0.97**4), abs=1e-12)
+    d5, d10 = (solve(uniform_cantilever(P), g, 0.0).derivatives() for g in (5.0, 10.0))
+    assert max(d5["CL_theta_c"], d5["CM_theta_c"], d10["CL_theta_c"], d10["CM_theta_c"]) < 0
+    assert (abs(d10["CL_theta_c"]) > abs(d5["CL_theta_c"])) == grows
+    assert abs(d10["CM_theta_c"]) < abs(d5["CM_theta_c"])
+    assert lag(d10) / lag(d5) == pytest.approx(0.5, rel=0.1)

@@ -16,8 +16,9 @@ from h9.flap.api import (
     lock_number,
     parse_list,
     reproduce,
+    reproduce_all,
 )
 from h9.flap.balance import Response, solve
 
 __all__ = ["DERIVATIVES", "KEYS", "Aerodynamics", "FlapResults", "Response", "blade_derivatives", "derivatives",
-           "lock_number", "parse_list", "reproduce", "solve"]
+           "lock_number", "parse_list", "reproduce", "reproduce_all", "solve"]

@@ -23,7 +23,7 @@ from h9.config import ModelConfig, parse_number_list
 from h9.flap.aero import Aerodynamics
 from h9.flap.balance import Response, solve
 from h9.flap.blade import FlapModes
-from h9.flap.tables import Table
+from h9.flap.tables import Grid
 
 LOADS = ("CT", "CL", "CM")
 INPUTS = ("theta0", "theta_s", "theta_c", "alpha_c")
@@ -174,20 +174,31 @@ def blade_derivatives(cfg: ModelConfig, speed_hz: float, mu: Sequence[float], *,
     return FlapResults(records, responses, settings), modes
 
 
-def reproduce(table: Table, **options: object) -> np.ndarray:
-    """h9's values on the grid of a report table (same shape as ``table.values``).
+def reproduce(table: Grid, **options: object) -> np.ndarray:
+    """h9's values on the grid of a report table, shape ``table.shape`` (rows x mu), per rad, per blade.
 
     ``options`` go to :func:`derivatives` (n_modes, n_harmonics, aero ...); the defaults are the
-    report's Appendix C model.
+    report's Appendix C model. Works for withheld tables too (:func:`h9.flap.tables.grid`).
     """
-    out = np.empty(table.values.shape)
-    for i, row in enumerate(table.rows):
-        if table.row_name == "P":
-            p, q = float(row), table.fixed["theta_q"]
-        else:
-            p, q = table.fixed["P"], float(row)
-        res = derivatives([p], [table.gamma], list(table.mu), [q], **options)  # type: ignore[arg-type]
-        out[i] = [r[table.quantity] for r in res.records]
+    return reproduce_all([table], **options)[0]
+
+
+def reproduce_all(grids: Sequence[Grid], **options: object) -> list[np.ndarray]:
+    """:func:`reproduce` for several tables; tables with the same (P, theta_q, gamma, mu) share one solve."""
+    solved: dict[tuple[float, float, float, tuple[float, ...]], list[dict[str, float]]] = {}
+    out = []
+    for g in grids:
+        values = np.empty(g.shape)
+        for i, row in enumerate(g.rows):
+            if g.row_name == "P":
+                p, q = float(row), g.fixed["theta_q"]
+            else:
+                p, q = g.fixed["P"], float(row)
+            key = (p, q, g.gamma, tuple(g.mu))
+            if key not in solved:
+                solved[key] = derivatives([p], [g.gamma], list(g.mu), [q], **options).records  # type: ignore[arg-type]
+            values[i] = [r[g.quantity] for r in solved[key]]
+        out.append(values)
     return out
 
 
