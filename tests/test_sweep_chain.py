@@ -118,6 +118,9 @@ def test_study_file(tmp_path):
     study.write_text('model = "x.toml"\nspeeds = "0:1:1"\nfoo = 1\n')
     with pytest.raises(ConfigError, match="foo"):
         load_study(study)
+    study.write_text('model = "nope.toml"\nspeeds = "0:1:1"\n')
+    with pytest.raises(ConfigError, match="study.toml: model: model file .*nope.toml not found"):
+        load_study(study)
     for bad, key in (('labels = "paperish"', "labels"), ('analysis = "floq"', "analysis"), ("n_modes = 0", "n_modes"),
                      ('n_modes = "30"', "n_modes")):
         study.write_text(f'model = "x.toml"\nspeeds = "0:1:1"\n{bad}\n')

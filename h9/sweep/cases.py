@@ -131,7 +131,10 @@ def load_study(path: str | Path) -> Study:
     n = options.get("n_modes")
     if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
         raise ConfigError(f"must be a positive integer, got {n!r}", file=path, key="n_modes")
-    return Study((path.parent / data["model"]).resolve(), speeds_hz, cases or [Case("base")], options)
+    model = (path.parent / str(data["model"])).resolve()
+    if not model.is_file():
+        raise ConfigError(f"model file {model} not found (relative to the study file)", file=path, key="model")
+    return Study(model, speeds_hz, cases or [Case("base")], options)
 
 
 def study_or_none(path: str | Path) -> Study | None:
