@@ -11,6 +11,12 @@ from h9.modes import Modes
 from h9.reference.paper import TABLES, TOOL_NAMES, TOOLS, PaperRow, paper_table
 
 
+def signed(x: float, digits: int = 4) -> str:
+    """``x`` with an explicit sign and ``digits`` decimals; values that round to zero print as +0.000...
+    (so round-off of either sign does not churn the committed tables)."""
+    return f"{round(float(x), digits) + 0.0:+.{digits}f}"
+
+
 @dataclass(frozen=True)
 class Comparison:
     """One paper table beside h9's modes (same order: the paper lists modes by frequency)."""
@@ -46,9 +52,9 @@ class Comparison:
         lines = [f"**Table {self.table}** ({self.caption}); h9 method: {self.method}", "",
                  "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         for r in self.rows():
-            cells = [r["mode"], r["h9_label"], f"{r['h9_damping']:+.4f}", f"{r['h9_freq_hz']:.4f}"]
+            cells = [r["mode"], r["h9_label"], signed(r["h9_damping"]), f"{r['h9_freq_hz']:.4f}"]
             for t in TOOLS:
-                cells += [f"{r[f'{t}_freq_hz']:.4f}", f"{r[f'diff_{t}_pct']:+.4f}"]
+                cells += [f"{r[f'{t}_freq_hz']:.4f}", signed(r[f"diff_{t}_pct"])]
             lines.append("| " + " | ".join(cells) + " |")
         return "\n".join(lines) + "\n"
 

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 import h9.mbs.tree as tree
+from h9.compare import signed
 from h9.config import load
 from h9.mbs.assembly import linear_system
 from h9.modes import solve
@@ -25,7 +26,7 @@ def case(number: int, **overrides):
 
 
 def pct(a: float, b: float) -> str:
-    return f"{100.0 * (a / b - 1.0):+.3f}" if b > 0 else ""
+    return signed(100.0 * (a / b - 1.0), 3) if b > 0 else ""
 
 
 def blade_table(number: int) -> str:
@@ -75,8 +76,8 @@ def helicopter_table(number: int, modes, fem=None) -> tuple[str, np.ndarray]:
     for i, r in enumerate(rows):
         g = r.freq_hz["fem"]
         rel[i] = f[i] / g - 1 if g > 0 else 0.0
-        line = (f"| {r.mode} | {g:.4f} | {r.damping['fem']:+.4f} | {r.freq_hz['mbs']:.4f} | "
-                f"{pct(r.freq_hz['mbs'], g)} | {f[i]:.4f} | {z[i]:+.4f} | {modes.labels[i]} | {pct(f[i], g)} |")
+        line = (f"| {r.mode} | {g:.4f} | {signed(r.damping['fem'])} | {r.freq_hz['mbs']:.4f} | "
+                f"{pct(r.freq_hz['mbs'], g)} | {f[i]:.4f} | {signed(z[i])} | {modes.labels[i]} | {pct(f[i], g)} |")
         if fem is not None:
             line += f" {fem.frequency_hz[i]:.4f} | {pct(fem.frequency_hz[i], g)} |"
         lines.append(line)
@@ -109,7 +110,7 @@ def main() -> None:
     r = rel8[7:54]
     text8 += (f"\nModes 8-54: max |diff| {100 * np.max(np.abs(r)):.3f} % (target 0.2 %), rms "
               f"{100 * np.sqrt(np.mean(r**2)):.3f} % (target 0.06 %); pair 14/15 damping "
-              f"{m8.damping_ratio[13]:+.4f} / {m8.damping_ratio[14]:+.4f} (GYRBLAD -0.0182 / +0.0182).\n")
+              f"{signed(m8.damping_ratio[13])} / {signed(m8.damping_ratio[14])} (GYRBLAD -0.0182 / +0.0182).\n")
     (OUT / "table8.md").write_text(text8)
     print("tables 7, 8 written")
 
@@ -140,8 +141,8 @@ def main() -> None:
     lines.append("| mode | GYRBLAD | SIMPACK | " + " | ".join(variants) + " |")
     lines.append("|---|---|---|" + "---|" * len(variants))
     for i in disputed:
-        lines.append(f"| {i + 1} | {rows[i].damping['fem']:+.4f} | {rows[i].damping['mbs']:+.4f} | "
-                     + " | ".join(f"{v.damping_ratio[i]:+.4f}" for v in variants.values()) + " |")
+        lines.append(f"| {i + 1} | {signed(rows[i].damping['fem'])} | {signed(rows[i].damping['mbs'])} | "
+                     + " | ".join(f"{signed(v.damping_ratio[i])}" for v in variants.values()) + " |")
     (OUT / "table8_disputed_modes.md").write_text("\n".join(lines) + "\n")
     print("disputed modes written")
 
@@ -155,7 +156,7 @@ def main() -> None:
         keep = a.frequency_hz > 1.0
         d = 100 * (b.frequency_hz[keep] / a.frequency_hz[keep] - 1)[:30]
         lines.append(f"- {label}: max |change| {np.max(np.abs(d)):.4f} %, rms {np.sqrt(np.mean(d**2)):.4f} %; "
-                     f"per mode: " + ", ".join(f"{x:+.4f}" for x in d))
+                     f"per mode: " + ", ".join(f"{signed(x)}" for x in d))
     (OUT / "equilibrium.md").write_text("\n".join(lines) + "\n")
     print("equilibrium written")
 

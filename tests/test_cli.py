@@ -99,3 +99,10 @@ def test_floquet_on_the_h9_with_reduced_blades(capsys):
 def test_bad_speeds_are_one_line_exit_2(capsys, argv):
     code, _, err = run(capsys, *argv)
     assert code == 2 and err.count("\n") == 1 and "Hz" in err and "Traceback" not in err
+
+
+def test_signed_numbers_do_not_flicker_at_zero():
+    from h9.compare import signed
+
+    assert signed(-3e-13) == signed(0.0) == signed(-0.0) == "+0.0000"
+    assert signed(-0.01836) == "-0.0184" and signed(0.21906, 3) == "+0.219"
