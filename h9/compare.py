@@ -17,6 +17,11 @@ def signed(x: float, digits: int = 4) -> str:
     return f"{round(float(x), digits) + 0.0:+.{digits}f}"
 
 
+def fixed(x: float, digits: int = 4) -> str:
+    """``x`` with ``digits`` decimals; values that round to zero print as 0.000... (never -0.000...)."""
+    return f"{round(float(x), digits) + 0.0:.{digits}f}"
+
+
 @dataclass(frozen=True)
 class Comparison:
     """One paper table beside h9's modes (same order: the paper lists modes by frequency)."""

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from h9 import config
+from h9.compare import fixed
 from h9.flap import DERIVATIVES, Aerodynamics, blade_derivatives, derivatives
 
 OUT = Path(__file__).resolve().parents[1] / "results" / "flap"
@@ -38,8 +39,8 @@ def main() -> None:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(["mu", *DERIVATIVES, *alpha_uniform])
         for r, u in zip(res.records, uni.records):
-            w.writerow([f"{r['mu']:.2f}", *[f"{r[k]:.6f}" for k in DERIVATIVES],
-                        *[f"{u[k.removesuffix('_uniform')]:.6f}" for k in alpha_uniform]])
+            w.writerow([f"{r['mu']:.2f}", *[fixed(r[k], 6) for k in DERIVATIVES],
+                        *[fixed(u[k.removesuffix('_uniform')], 6) for k in alpha_uniform]])
     fig = res.plot(title=f"H9 blade at {SPEED_HZ:g} Hz: P = {p:.4f}, gamma = {gamma:.3f}, own modes and coupling")
     for ax, key in zip(fig.axes, DERIVATIVES):
         ax.plot(MU, [r[key] for r in ref.records], "--", color="gray", label="uniform cantilever, same P, gamma")
@@ -58,7 +59,7 @@ def main() -> None:
         "shaft-tilt reading (inflow -mu alpha_c).", "",
         "| mu | " + " | ".join(DERIVATIVES) + " |", "|---" * (len(DERIVATIVES) + 1) + "|"]
     for r in res.records:
-        lines.append(f"| {r['mu']:.2f} | " + " | ".join(f"{r[k]:.4f}" for k in DERIVATIVES) + " |")
+        lines.append(f"| {r['mu']:.2f} | " + " | ".join(fixed(r[k]) for k in DERIVATIVES) + " |")
     def phase(recs: list[dict[str, float]], k: int) -> float:
         return float(np.degrees(np.arctan2(recs[k]["CL_theta_c"], recs[k]["CM_theta_c"]) + np.pi))
 
@@ -66,7 +67,7 @@ def main() -> None:
               "| mu | " + " | ".join(COMPARED) + " | control-moment phase, deg |", "|---" * (len(COMPARED) + 2) + "|"]
     for k in (0, len(MU) // 2, len(MU) - 1):
         a, b = res.records[k], ref.records[k]
-        lines.append(f"| {MU[k]:.2f} | " + " | ".join(f"{a[c]:.4f} / {b[c]:.4f}" for c in COMPARED)
+        lines.append(f"| {MU[k]:.2f} | " + " | ".join(f"{fixed(a[c])} / {fixed(b[c])}" for c in COMPARED)
                      + f" | {phase(res.records, k):.1f} / {phase(ref.records, k):.1f} |")
     lines += ["", "The phase is atan(CL_thetac / CM_thetac), the lag of the hub moment behind the cyclic input "
               "(90 deg for a centrally hinged rotor, atan(1/C) for the spring-restrained one, Table 1).", ""]

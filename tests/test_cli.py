@@ -102,7 +102,8 @@ def test_bad_speeds_are_one_line_exit_2(capsys, argv):
 
 
 def test_signed_numbers_do_not_flicker_at_zero():
-    from h9.compare import signed
+    from h9.compare import fixed, signed
 
     assert signed(-3e-13) == signed(0.0) == signed(-0.0) == "+0.0000"
     assert signed(-0.01836) == "-0.0184" and signed(0.21906, 3) == "+0.219"
+    assert fixed(-4e-9) == "0.0000" and fixed(-0.01836, 3) == "-0.018"
