@@ -31,6 +31,7 @@ import numpy as np  # noqa: E402
 from h9 import config  # noqa: E402
 from h9.analysis import analyse, mbc, stability  # noqa: E402
 from h9.build import linear_system  # noqa: E402
+from h9.compare import signed  # noqa: E402
 from h9.linear import LinearSystem  # noqa: E402
 from h9.modes import solve  # noqa: E402
 
@@ -57,6 +58,20 @@ def available_method(cfg: config.ModelConfig) -> str:
         except (ImportError, NotImplementedError):
             continue
     raise SystemExit("neither the FEM nor the Exudyn side can build the H9 yet")
+
+
+NEUTRAL = 1e-4
+"""max Re lambda (1/s) below which the least stable mode is reported as neutral (round-off level)."""
+
+
+def least_stable_text(row: dict[str, str]) -> str:
+    """The least stable mode of a CSV row for the summary table: frequency and damping ratio, marked when
+    its growth is below the counting threshold GROWTH_TOL; 'neutral' at round-off level."""
+    growth = float(row["max_re_lambda_1_s"])
+    if growth < NEUTRAL:
+        return f"neutral (max Re lambda < {NEUTRAL:g} 1/s)"
+    text = f"{float(row['frequency_hz']):.3f} Hz, zeta {signed(float(row['damping_ratio']))}"
+    return text if growth > GROWTH_TOL else f"{text} (below {GROWTH_TOL} 1/s)"
 
 
 def least_stable(system: LinearSystem, analysis: str, n_modes: int) -> tuple[float, float, float, str]:
@@ -269,8 +284,8 @@ def main() -> None:
           "|---|---|---|---|---|---|---|---|---|"]
     for name, factor, bands, variance, peak in summary:
         frozen, exact = bands["frozen"], bands["mbc"]
-        at = {r["analysis"]: f"{float(r['frequency_hz']):.3f} Hz, zeta {float(r['damping_ratio']):+.4f}"
-              for r in all_rows if r["suspension"] == name and abs(float(r["speed_hz"]) - NOMINAL_HZ) < 1e-9}
+        at = {r["analysis"]: least_stable_text(r) for r in all_rows
+              if r["suspension"] == name and abs(float(r["speed_hz"]) - NOMINAL_HZ) < 1e-9}
         md.append(f"| {name} | {factor:g} | {fmt(frozen, peak['frozen'])} | {fmt(exact, peak['mbc'])} | "
                   f"{fmt(difference(frozen, exact))} | "
                   f"{fmt(difference(exact, frozen))} | {at.get('frozen', '-')} | {at.get('mbc', '-')} | "
