@@ -124,7 +124,8 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
         print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
         for r in records:
-            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {r['damping_ratio']:12.5f}")
+            zeta = round(r["damping_ratio"], 5) + 0.0  # no -0.00000 from round-off
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {zeta:12.5f}")
     return 0
 
 
