@@ -6,7 +6,6 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from h9 import plots
 from h9.sweep import CaseFan, Fan, write
 
 RESULTS = Path(__file__).resolve().parents[1] / "results" / "fans"
@@ -21,10 +20,11 @@ def save_fan(fan: Fan, name: str) -> Path:
     return out
 
 
-def overlay(ax: plt.Axes, fans: list[tuple[CaseFan, dict]], what: str = "frequency_hz") -> None:
-    """Draw several cases on one axis; each entry is (case, draw_fan keyword arguments)."""
+def overlay(ax: plt.Axes, fans: list[tuple[CaseFan, dict]], what: str = "frequency_hz",
+            band_hz: tuple[float, float] | None = None) -> None:
+    """Draw several cases on one axis (:meth:`CaseFan.draw`); each entry is (case, draw_fan keyword arguments)."""
     for cf, style in fans:
-        plots.draw_fan(ax, cf.speeds_hz, cf.values(what), cf.names(), families=cf.families(), **style)
+        cf.draw(ax, what, band_hz, **style)
 
 
 def summary(fan: Fan) -> str:

@@ -23,7 +23,7 @@ def main() -> None:
     out = save_fan(fan, "delta3")
     fig, axes = plt.subplots(1, len(DELTA3), figsize=(16, 5), sharey=True)
     for ax, cf, d3 in zip(axes, fan.cases, DELTA3):
-        plots.draw_fan(ax, cf.speeds_hz, cf.values("frequency_hz"), cf.names(), families=cf.families())
+        cf.draw(ax)
         plots.frequency_axes(ax, cf.speeds_hz, FMAX, operating_hz=6.0, title=f"δ3 = {d3:g}°, α0 = 15°")
         if ax is not axes[0]:
             ax.set_ylabel("")

@@ -25,7 +25,7 @@ def main() -> None:
     out = save_fan(fan, "fig17")
     fig, axes = plt.subplots(3, 1, figsize=(8, 15), sharex=True)
     for ax, cf, fs in zip(axes, fan.cases, FACTORS):
-        plots.draw_fan(ax, cf.speeds_hz, cf.values("frequency_hz"), cf.names(), families=cf.families(), lw=0.9)
+        cf.draw(ax, lw=0.9)
         plots.frequency_axes(ax, cf.speeds_hz, FMAX, n_blades=5, operating_hz=6.0,
                              title=f"H9, δ3 = −15°, α0 = 15°: {NAMES[fs]} orthotropic suspension (f_s = {fs:g})")
     plots.family_legend(axes[0], ["1.F", "1.L", "1.T", "1.R", "1.U"])

@@ -8,7 +8,6 @@ Writes results/fans/fig18/{fem,mbs}/campbell.{csv,json} and results/fans/fig18/f
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
-import numpy as np
 from fan_common import CACHE, overlay, save_fan, summary
 
 from h9 import config, plots
@@ -29,13 +28,8 @@ def main() -> None:
     plots.frequency_axes(top, fem.cases[0].speeds_hz, FMAX, n_blades=5, operating_hz=6.0,
                          title="H9 soft suspension, δ3 = −15°, α0 = 15°: FEM (—) and Exudyn MBS (×), frozen")
     plots.family_legend(top, ["1.F", "1.L", "1.T", "1.R", "1.U"])
-    for cf, style in styles:
-        f = cf.values("frequency_hz")
-        plots.draw_fan(bottom, cf.speeds_hz, np.where((f <= FMAX) & (f > 0.5), cf.values("damping_ratio"), np.nan),
-                       cf.names(), families=cf.families(), **style)
-    f = fem.cases[0].values("frequency_hz")
-    plots.damping_axes(bottom, fem.cases[0].speeds_hz,
-                       np.where((f <= FMAX) & (f > 0.5), fem.cases[0].values("damping_ratio"), np.nan),
+    overlay(bottom, styles, "damping_ratio", band_hz=(0.5, FMAX))
+    plots.damping_axes(bottom, fem.cases[0].speeds_hz, fem.cases[0].drawn("damping_ratio", (0.5, FMAX)),
                        operating_hz=6.0,
                        title="damping of the modes between 0.5 and 60 Hz (shaded: some ζ < −0.001 in the FEM fan)")
     plots.save(fig, out / "fig18.png")

@@ -75,6 +75,23 @@ def test_veering_hands_the_labels_over():
     assert {r["veering"] for r in rows} == {"", "1.F", "1.L", "1.T"}
 
 
+def test_fans_are_drawn_along_branches():
+    """The label-keeping fan of the veering chain, drawn ``along="branch"``, is the continuous-branch
+    (``follow="shape"``) fan: every row is one eigenvalue branch, the rows never cross, and a branch
+    changes colour (family) at the veering instead of two tracks crossing."""
+    speeds = parse_speeds("0:8:0.5")
+    label, shape = (campbell(chain_cfg(pitch=30.0), speeds, builder=chain, n_modes=3, progress=False, refine=3,
+                             follow=follow).cases[0] for follow in ("label", "shape"))
+    np.testing.assert_array_equal(label.speeds_hz, shape.speeds_hz)
+    drawn = label.drawn("frequency_hz")
+    np.testing.assert_allclose(drawn, shape.values("frequency_hz"), rtol=1e-12)
+    assert np.all(np.diff(drawn, axis=0) > 0)
+    assert not np.all(np.diff(label.values("frequency_hz"), axis=0) > 0)  # the tracks do cross
+    fams = label.families("branch")
+    assert fams[0, 0] == "F" and fams[0, -1] == "L" and fams[2, 0] == "T" and fams[2, -1] == "F"
+    np.testing.assert_array_equal(np.sort(label.tracks.branch_index(), axis=0), np.sort(label.tracks.index, axis=0))
+
+
 @pytest.mark.parametrize("follow", ["label", "shape"])
 def test_unresolved_step_is_flagged_not_swapped(follow):
     """Across the veering in one coarse step and no refinement, the assignment is flagged."""
@@ -281,3 +298,21 @@ def test_single_blade_flap_hinge_mode_follows_one_per_rev(blade_fan):
     assert f[0] == 0.0
     ratio = f[10:] / cf.speeds_hz[10:]
     assert np.all((ratio > 1.0) & (ratio < 1.06)), ratio
+
+
+def test_single_blade_branches_do_not_cross_at_veerings(blade_fan):
+    """Drawn along branches, the two modes of every recorded veering keep their frequency order across
+    the hand-over step (the curves approach and part; only the tracks' labels change sides)."""
+    _, cf = blade_fan
+    branch = cf.tracks.branch_index()
+    f = [pt.modes.frequency_hz for pt in cf.points]
+    checked = 0
+    for a, b, s in cf.veerings():
+        p = int(np.flatnonzero(np.isclose(cf.speeds_hz, s))[0])
+        ja, jb = (cf.tracks.index[cf.tracks.names.index(n), p - 1] for n in (a, b))
+        ra, rb = (int(np.flatnonzero(branch[:, p - 1] == j)[0]) for j in (ja, jb))
+        before = f[p - 1][branch[ra, p - 1]] - f[p - 1][branch[rb, p - 1]]
+        after = f[p][branch[ra, p]] - f[p][branch[rb, p]]
+        assert before * after > 0, (a, b, s)
+        checked += 1
+    assert checked >= 2

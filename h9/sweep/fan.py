@@ -62,31 +62,60 @@ class CaseFan:
     def speeds_hz(self) -> np.ndarray:
         return self.tracks.speeds_hz
 
-    def shown(self) -> np.ndarray:
-        """Tracks that are among the lowest ``n_modes`` modes at some speed."""
-        return np.flatnonzero(((self.tracks.index >= 0) & (self.tracks.index < self.n_modes)).any(axis=1))
+    def _index(self, along: str) -> np.ndarray:
+        if along not in ("track", "branch"):
+            raise ValueError(f"along must be 'track' or 'branch', got {along!r}")
+        return self.tracks.index if along == "track" else self.tracks.branch_index()
 
-    def values(self, what: str) -> np.ndarray:
-        """``frequency_hz`` or ``damping_ratio`` per shown track and point (NaN where absent)."""
-        out = np.full((len(self.shown()), len(self.points)), np.nan)
-        for r, t in enumerate(self.shown()):
-            for p, j in enumerate(self.tracks.index[t]):
+    def shown(self, along: str = "track") -> np.ndarray:
+        """Rows (tracks, or branches: :meth:`Tracks.branch_index`) among the lowest ``n_modes`` modes at some speed."""
+        index = self._index(along)
+        return np.flatnonzero(((index >= 0) & (index < self.n_modes)).any(axis=1))
+
+    def values(self, what: str, along: str = "track") -> np.ndarray:
+        """``frequency_hz`` or ``damping_ratio`` per shown track (or branch) and point (NaN where absent).
+
+        Fans are drawn ``along="branch"``: a veering then shows as two curves that approach, part and
+        exchange their colours, where tracks, which keep their label, would cross.
+        """
+        index = self._index(along)
+        out = np.full((len(self.shown(along)), len(self.points)), np.nan)
+        for r, t in enumerate(self.shown(along)):
+            for p, j in enumerate(index[t]):
                 if j >= 0:
                     out[r, p] = getattr(self.points[p].modes, what)[j]
         return out
 
-    def families(self) -> np.ndarray:
-        """Family letter of the (count-conserving) label per shown track and point ("" where absent)."""
-        out = np.full((len(self.shown()), len(self.points)), "", dtype=object)
+    def families(self, along: str = "track") -> np.ndarray:
+        """Family letter of the (count-conserving) label per shown track (or branch) and point ("" where absent)."""
+        index = self._index(along)
+        out = np.full((len(self.shown(along)), len(self.points)), "", dtype=object)
         labels = [track_labels(pt) for pt in self.points]
-        for r, t in enumerate(self.shown()):
-            for p, j in enumerate(self.tracks.index[t]):
+        for r, t in enumerate(self.shown(along)):
+            for p, j in enumerate(index[t]):
                 if j >= 0:
                     out[r, p] = character(labels[p][j])
         return out
 
-    def names(self) -> list[str]:
-        return [self.tracks.names[t] for t in self.shown()]
+    def names(self, along: str = "track") -> list[str]:
+        """Track names (a branch carries the name of the track it starts on)."""
+        return [self.tracks.names[t] for t in self.shown(along)]
+
+    def drawn(self, what: str = "frequency_hz", band_hz: tuple[float, float] | None = None) -> np.ndarray:
+        """``values(what)`` along the branches, as fans draw them; with ``band_hz`` = (low, high) only
+        where the mode's frequency lies in that range (Hz), NaN elsewhere (damping fans)."""
+        from h9 import plots
+
+        v = self.values(what, "branch")
+        return v if band_hz is None else plots.damping_in_band(self.values("frequency_hz", "branch"), v, *band_hz)
+
+    def draw(self, ax: Any, what: str = "frequency_hz", band_hz: tuple[float, float] | None = None,
+             **style: Any) -> None:
+        """Draw :meth:`drawn` on the matplotlib axes ``ax`` (:func:`h9.plots.draw_fan` with ``style``)."""
+        from h9 import plots
+
+        plots.draw_fan(ax, self.speeds_hz, self.drawn(what, band_hz), self.names("branch"),
+                       families=self.families("branch"), **style)
 
     def flagged(self) -> list[tuple[str, float]]:
         """(track, speed) of every step that stayed ambiguous."""
@@ -276,8 +305,9 @@ def write_pngs(fan: Fan, out_dir: str | Path, operating_hz: float | None = None,
         stem = "fan" if len(fan.cases) == 1 else f"fan_{k + 1}"
         title = f"{cf.cfg.name} ({fan.meta['method']}, {fan.meta['analysis']})" + (
             "" if cf.case.name == "base" else f": {cf.case.name}")
-        paths += plots.fan_pngs(cf.speeds_hz, cf.values("frequency_hz"), cf.values("damping_ratio"), cf.names(),
-                                out_dir, title=title, n_blades=cf.cfg.rotor.n_blades, operating_hz=operating_hz,
-                                fmax=fmax, stem=stem, families=cf.families())
+        paths += plots.fan_pngs(cf.speeds_hz, cf.values("frequency_hz", "branch"),
+                                cf.values("damping_ratio", "branch"), cf.names("branch"), out_dir, title=title,
+                                n_blades=cf.cfg.rotor.n_blades, operating_hz=operating_hz, fmax=fmax, stem=stem,
+                                families=cf.families("branch"))
     return paths
 

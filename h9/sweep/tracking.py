@@ -60,6 +60,25 @@ class Tracks:
     veering: np.ndarray
     """Name of the track this one exchanged branches with in the step reaching each point ("": none)"""
 
+    def branch_index(self) -> np.ndarray:
+        """``index`` with every veering hand-over undone: row b follows one continuous eigenvalue
+        branch (the one track b started on), as ``follow="shape"`` tracks would; what fans draw.
+
+        ``veering[t, p] == u`` means track t took the mode that u's branch reached, so the branch that
+        was on u continues on t from p on.
+        """
+        position = {name: t for t, name in enumerate(self.names)}
+        on = np.arange(len(self.names))  # on[t]: the branch that track t is on
+        out = np.empty_like(self.index)
+        for p in range(self.index.shape[1]):
+            moved = np.flatnonzero(self.veering[:, p] != "")
+            if len(moved):
+                before = on.copy()
+                for t in moved:
+                    on[t] = before[position[self.veering[t, p]]]
+            out[on, p] = self.index[:, p]
+        return out
+
     def ambiguous_intervals(self) -> list[tuple[float, float]]:
         """Speed intervals (Hz) whose step was ambiguous for some watched track, most ambiguous first."""
         count = self.ambiguous.sum(axis=0)
