@@ -13,6 +13,7 @@ pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Re
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -204,18 +205,24 @@ def _separate_degenerate(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) ->
     weights = [(float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
     blade1 = np.asarray(sys.blade_index) == 0
     scale = np.maximum(np.abs(lam), ZERO_RAD_S)
-    i = 0
-    while i < len(lam):
-        j = i + 1
-        while j < len(lam) and abs(lam[j] - lam[i]) <= 1e-7 * scale[i]:
-            j += 1
+    for i, j in _runs(len(lam), lambda a, b: abs(lam[b] - lam[a]) <= 1e-7 * scale[a]):
         if j - i > 1:
             V, d = _diagonalise(sys.M, vec[:, i:j], weights)
             if blade1.any():
                 V = _split_ties(sys.M, V, d, [(1.0, blade1)])
             vec[:, i:j] = V
-        i = j
     return vec
+
+
+def _runs(n: int, close: Callable[[int, int], bool]) -> Iterator[tuple[int, int]]:
+    """Consecutive index ranges [i, j) of 0 .. n-1 whose members are all ``close(i, member)`` to the first."""
+    i = 0
+    while i < n:
+        j = i + 1
+        while j < n and close(i, j):
+            j += 1
+        yield i, j
+        i = j
 
 
 Weights = list[tuple[float, np.ndarray]]
@@ -239,14 +246,9 @@ def _split_ties(M: np.ndarray, V: np.ndarray, d: np.ndarray, weights: Weights) -
     """Re-diagonalise, by ``weights``, the groups of columns whose values ``d`` are equal."""
     V = V.copy()
     tol = 1e-6 * max(1.0, float(np.max(np.abs(d))))
-    i = 0
-    while i < len(d):
-        j = i + 1
-        while j < len(d) and d[j] - d[i] <= tol:
-            j += 1
+    for i, j in _runs(len(d), lambda a, b: d[b] - d[a] <= tol):
         if j - i > 1:
             V[:, i:j] = _diagonalise(M, V[:, i:j], weights)[0]
-        i = j
     return V
 
 
