@@ -18,7 +18,7 @@ import csv
 import json
 import platform
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -69,7 +69,9 @@ class CaseFan:
 
     def shown(self, along: str = "track") -> np.ndarray:
         """Rows (tracks, or branches: :meth:`Tracks.branch_index`) among the lowest ``n_modes`` modes at some speed."""
-        index = self._index(along)
+        return self._shown(self._index(along))
+
+    def _shown(self, index: np.ndarray) -> np.ndarray:
         return np.flatnonzero(((index >= 0) & (index < self.n_modes)).any(axis=1))
 
     def values(self, what: str, along: str = "track") -> np.ndarray:
@@ -78,23 +80,23 @@ class CaseFan:
         Fans are drawn ``along="branch"``: a veering then shows as two curves that approach, part and
         exchange their colours, where tracks, which keep their label, would cross.
         """
-        index = self._index(along)
-        out = np.full((len(self.shown(along)), len(self.points)), np.nan)
-        for r, t in enumerate(self.shown(along)):
-            for p, j in enumerate(index[t]):
-                if j >= 0:
-                    out[r, p] = getattr(self.points[p].modes, what)[j]
-        return out
+        arrays = [getattr(pt.modes, what) for pt in self.points]
+        return self._gather(along, np.nan, float, lambda p, j: arrays[p][j])
 
     def families(self, along: str = "track") -> np.ndarray:
         """Family letter of the (count-conserving) label per shown track (or branch) and point ("" where absent)."""
-        index = self._index(along)
-        out = np.full((len(self.shown(along)), len(self.points)), "", dtype=object)
         labels = [track_labels(pt) for pt in self.points]
-        for r, t in enumerate(self.shown(along)):
+        return self._gather(along, "", object, lambda p, j: character(labels[p][j]))
+
+    def _gather(self, along: str, fill: Any, dtype: type, get: Callable[[int, int], Any]) -> np.ndarray:
+        """``get(point, mode)`` for every shown row (track or branch) and point; ``fill`` where absent."""
+        index = self._index(along)
+        rows = self._shown(index)
+        out = np.full((len(rows), len(self.points)), fill, dtype=dtype)
+        for r, t in enumerate(rows):
             for p, j in enumerate(index[t]):
                 if j >= 0:
-                    out[r, p] = character(labels[p][j])
+                    out[r, p] = get(p, j)
         return out
 
     def names(self, along: str = "track") -> list[str]:
