@@ -93,6 +93,7 @@ def _add_blade_modes(p: argparse.ArgumentParser) -> None:
 def _cmd_modes(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
+    from h9.compare import fixed
 
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
@@ -124,8 +125,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
         print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
         for r in records:
-            zeta = round(r["damping_ratio"], 5) + 0.0  # no -0.00000 from round-off
-            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {zeta:12.5f}")
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12}")
     return 0
 
 

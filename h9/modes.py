@@ -32,6 +32,13 @@ LABEL_RULES = ("paper", "conserved")
 """How modes are labelled: the paper's largest-share rule, or the count-conserving one that mode
 tracking uses (the two differ only where two mixed modes of a veering lean to one family)."""
 
+
+def check_label_rule(rule: str) -> None:
+    """Raise ValueError unless ``rule`` is one of LABEL_RULES."""
+    if rule not in LABEL_RULES:
+        raise ValueError(f"unknown label rule {rule!r}; use one of {LABEL_RULES}")
+
+
 RETRY_SIGMA = -1.7
 """Second shift (rad/s) of the sparse solution when ARPACK fails at the first one."""
 
@@ -72,8 +79,7 @@ class Modes:
 
     def with_labels(self, rule: str) -> Modes:
         """The same modes labelled by ``rule`` (one of LABEL_RULES)."""
-        if rule not in LABEL_RULES:
-            raise ValueError(f"unknown label rule {rule!r}; use one of {LABEL_RULES}")
+        check_label_rule(rule)
         labels = label_modes(self.eigenvalues, self.family_energy, conserve=rule == "conserved")
         return Modes(self.eigenvalues, self.shapes, self.family_energy, labels)
 

@@ -30,7 +30,7 @@ import h9
 from h9 import config
 from h9.analysis.errors import NotApplicable
 from h9.config import ModelConfig
-from h9.modes import LABEL_RULES, label_modes
+from h9.modes import check_label_rule, label_modes
 from h9.sweep.cache import Cache
 from h9.sweep.cases import Case
 from h9.sweep.executors import RunStats, run_tasks
@@ -217,8 +217,7 @@ def campbell(
     requested = np.unique(np.round(np.asarray(speeds_hz, float), 12))
     if len(requested) == 0:
         raise ValueError("no speeds to sweep")
-    if labels not in LABEL_RULES:
-        raise ValueError(f"unknown label rule {labels!r}; use one of {LABEL_RULES}")
+    check_label_rule(labels)  # before the sweep, not when the rows are written
     if blade_modes is not None and analysis == "mbc":
         raise NotApplicable("blade_modes (--blade-modes) is for frozen and Floquet sweeps; MBC runs on the full system")
     min_step = (np.min(np.diff(requested)) if len(requested) > 1 else 1.0) / 2**refine
