@@ -159,6 +159,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 def _cmd_flap(args: argparse.Namespace) -> int:
     from h9.flap.api import from_arguments
 
+    if args.set and not args.model:
+        raise UsageError("--set: only with --model (the report's uniform blade has no model file)")
     cfg = config.load(args.model, _overrides(args.set)) if args.model else None
     try:
         res = from_arguments(args.mu, args.P, args.gamma, args.theta_q, model=cfg, speed_hz=args.speed,
@@ -166,7 +168,11 @@ def _cmd_flap(args: argparse.Namespace) -> int:
     except ValueError as err:  # messages start with the argument's name (API spelling: theta_q)
         msg = str(err)
         raise UsageError(msg if msg.startswith("--") else "--" + msg.replace("theta_q", "theta-q", 1)) from None
-    print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
+    if args.out is None:
+        print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
+        return 0
+    for path in res.write(args.out):
+        print(path)
     return 0
 
 
@@ -299,7 +305,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model", help="instead of the report's uniform blade: the blade of this model file, own modes")
     p.add_argument("--speed", type=_speed_hz, default=None, help="main-rotor speed in Hz (with --model)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model value (with --model)")
-    p.add_argument("--format", choices=("json", "csv"), default="json")
+    p.add_argument("--format", choices=("json", "csv"), default="json", help="what is printed (without --out)")
+    p.add_argument("--out", help="write flap.json, flap.csv and the figure flap.png into this directory instead")
     p._negative_number_matcher = re.compile(r"^-(inf|\d|\.\d)")  # LIST values such as -inf or -1.1:0.8:0.1
     p.set_defaults(func=_cmd_flap)
     return parser

@@ -70,6 +70,7 @@ def test_cli_csv_and_negative_lists(capsys):
     (["--P", "1.2", "--gamma", "5", "--mu", "0", "--theta-q", "inf"], "--theta-q"),
     (["--P", "1.2", "--gamma", "5", "--mu", "0", "--modes", "9"], "--modes"),
     (["--gamma", "5", "--mu", "0"], "--P"),
+    (["--P", "1.2", "--gamma", "5", "--mu", "0", "--set", "rotor.delta3_deg=0"], "--set"),
 ])
 def test_cli_bad_input_exits_2_with_one_line(argv, word, capsys):
     assert main(["flap", *argv]) == 2
@@ -87,3 +88,17 @@ def test_cli_model_blade(capsys):
     assert float(rows[1]["CT_theta0"]) > float(rows[0]["CT_theta0"]) > 0.15
     assert main(["flap", "--model", "blade_articulated", "--mu", "0"]) == 2
     assert "--speed" in capsys.readouterr().err
+
+
+def test_cli_out_writes_what_it_prints(tmp_path, capsys):
+    """`h9 flap --out DIR`: flap.json (the printed JSON), flap.csv and a figure, paths on stdout."""
+    argv = ["flap", "--P", "1.15,inf", "--gamma", "5", "--mu", "0:0.3:0.1"]
+    assert main(argv) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--out", str(tmp_path / "f")]) == 0
+    paths = capsys.readouterr().out.split()
+    assert [p.rsplit("/", 1)[1] for p in paths] == ["flap.json", "flap.csv", "flap.png"]
+    assert json.loads((tmp_path / "f" / "flap.json").read_text()) == printed
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "f" / "flap.csv").read_text())))
+    assert len(rows) == 8 and float(rows[0]["CT_theta0"]) == pytest.approx(printed["results"][0]["CT_theta0"])
+    assert (tmp_path / "f" / "flap.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

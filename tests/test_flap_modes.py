@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from h9 import config
 from h9.flap import Aerodynamics, solve
@@ -179,3 +180,9 @@ def test_similarity_parameter_limits():
     s = similarity_parameter(5.0)
     assert 1.875104**4 * s + 1.1933 == pytest.approx(25.0, rel=2e-4)
     assert 0 < similarity_parameter(1.04) < similarity_parameter(1.15) < s
+
+
+def test_similarity_parameter_matches_the_caption_of_fig_16():
+    """Fig. 16's curve "P = 1.15, EI / (m Omega^2 R^4) = 0.015": the exact beam at 0.015 prints as P = 1.15."""
+    p = brentq(lambda x: similarity_parameter(x) - 0.015, 1.1, 1.2, xtol=1e-6)
+    assert round(p, 2) == 1.15

@@ -70,6 +70,14 @@ class FlapResults:
         path.write_text(self.to_json() if path.suffix == ".json" else self.to_csv())
         return path
 
+    def write(self, directory: str | Path, stem: str = "flap") -> list[Path]:
+        """``stem.json``, ``stem.csv`` and the figure ``stem.png`` in ``directory`` (created); the paths."""
+        directory = Path(directory)
+        directory.mkdir(parents=True, exist_ok=True)
+        paths = [self.save(directory / f"{stem}.json"), self.save(directory / f"{stem}.csv")]
+        self.plot(directory / f"{stem}.png")
+        return [*paths, directory / f"{stem}.png"]
+
     def plot(self, path: str | Path | None = None, title: str = "") -> object:
         """The 12 derivatives over mu, one line per (P, gamma, theta_q); saved to ``path`` if given."""
         import matplotlib
@@ -92,7 +100,8 @@ class FlapResults:
         for ax in axes[-1]:
             ax.set_xlabel("advance ratio μ")
         axes[0, 0].legend(fontsize=7)
-        fig.suptitle(title or "flap response derivatives (per rad, per blade)")
+        what = ", ".join(f"{k} {v}" for k, v in self.settings.items() if k in ("blade", "modes", "harmonics"))
+        fig.suptitle(title or f"flap response derivatives (per rad, per blade); {what}", fontsize=10)
         fig.tight_layout()
         if path is not None:
             fig.savefig(path, dpi=110)
