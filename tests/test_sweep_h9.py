@@ -9,7 +9,7 @@ from threadpoolctl import threadpool_limits
 from h9 import build, config
 from h9.analysis import analyse
 from h9.analysis.errors import NotApplicable
-from h9.sweep import campbell
+from h9.sweep import campbell, points
 
 SPEEDS = [5.0, 5.5, 6.0]
 N_MODES = 20
@@ -96,3 +96,17 @@ def test_frozen_h9_sweep_is_reproducible_across_processes():
     one, two = (campbell(cfg, speeds, n_modes=45, jobs=jobs, progress=False).cases[0].rows() for jobs in (1, 2))
     assert len(one) >= 45 * len(speeds)
     assert one == two
+
+
+def test_mbs_sweep_does_not_depend_on_processes_or_blas_threads():
+    """The Exudyn side's speed polynomial is fitted single-threaded wherever it is fitted: a 2-process
+    sweep (fit in the parent) run with 2-thread BLAS gives the rows of a 1-process sweep. The thread
+    count moves the difference quotients by ~1e-8, which renamed tracks of the committed MBS fans."""
+    cfg = config.load("h9")
+    rows = {}
+    with threadpool_limits(2, user_api="blas"):
+        for jobs in (1, 2):
+            points._POLYNOMIALS.clear()  # each run fits its own (the cache is per process)
+            fan = campbell(cfg, [0.0, 0.5], method="mbs", n_modes=30, jobs=jobs, refine=0, progress=False)
+            rows[jobs] = fan.cases[0].rows()
+    assert rows[1] == rows[2]

@@ -174,12 +174,17 @@ _POLYNOMIALS: dict[str, SpeedPolynomial | None] = {}
 
 
 def polynomial(task: PointTask) -> SpeedPolynomial | None:
-    """The case's speed polynomial (fitted once per process), or None if the shortcut is off or fails."""
+    """The case's speed polynomial (fitted once per process), or None if the shortcut is off or fails.
+
+    The fit runs with single-threaded BLAS wherever it is called (the parent fits it for forked workers):
+    the thread count changes round-off, which the Exudyn side's difference quotients lift to ~1e-8.
+    """
     if not (task.shortcut and task.top_speed_hz > 0 and task.analysis != "floquet"):
         return None
     key = task.case_key()
     if key not in _POLYNOMIALS:
-        _POLYNOMIALS[key] = SpeedPolynomial.fit(task.builder, task.cfg, task.top_speed_hz)
+        with threadpool_limits(1, user_api="blas"):
+            _POLYNOMIALS[key] = SpeedPolynomial.fit(task.builder, task.cfg, task.top_speed_hz)
     return _POLYNOMIALS[key]
 
 
