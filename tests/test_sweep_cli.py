@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+from importlib import resources
 
 from h9.cli import main
 
@@ -18,9 +19,29 @@ def test_campbell_cli_writes_outputs_and_resumes(tmp_path, capsys):
     assert {r["case"] for r in rows} == {"rotor.pitch_deg=0", "rotor.pitch_deg=15"}
     assert len(rows) == 2 * 3 * 6
     assert (tmp_path / "fan_1_frequency.png").is_file() and (tmp_path / "fan_2_damping.png").is_file()
-    assert (tmp_path / "campbell.json").is_file()
+    meta = json.loads((tmp_path / "campbell.json").read_text())
+    assert meta["model_file"].endswith("h9/models/blade_articulated.toml")  # relative below the working directory
     assert main(args) == 0
     assert "0 points computed, 6 from the cache" in capsys.readouterr().err
+
+
+def test_campbell_json_names_the_model_file_portably(tmp_path, monkeypatch, capsys):
+    """Below the working directory the model file is recorded relative to it, elsewhere as given."""
+    model = tmp_path / "models" / "blade.toml"
+    model.parent.mkdir()
+    model.write_text(resources.files("h9").joinpath("models/blade_articulated.toml").read_text())
+    monkeypatch.chdir(tmp_path)
+    for where, expected in ((tmp_path, "models/blade.toml"), (tmp_path / "models", "blade.toml")):
+        monkeypatch.chdir(where)
+        assert main(["campbell", str(model), "--speeds", "0:1:1", "--n", "4", "--out", str(tmp_path / "o"),
+                     "--quiet", "--no-cache"]) == 0
+        assert json.loads((tmp_path / "o" / "campbell.json").read_text())["model_file"] == expected
+    monkeypatch.chdir(tmp_path / "o")
+    other = tmp_path / "elsewhere.toml"
+    other.write_text(model.read_text())
+    assert main(["campbell", str(other), "--speeds", "0:1:1", "--n", "4", "--out", ".", "--quiet", "--no-cache"]) == 0
+    assert json.loads((tmp_path / "o" / "campbell.json").read_text())["model_file"] == str(other)
+    capsys.readouterr()
 
 
 def test_campbell_cli_conserved_labels_are_the_track_names(tmp_path, capsys):

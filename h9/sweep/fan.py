@@ -250,7 +250,7 @@ def campbell(
         req = np.isin(np.array(sorted(points[k])), requested)
         fans.append(CaseFan(case, cfgs[k], pts, req, tracks[k], n_modes, labels))
     meta = {
-        "model": cfg.name, "model_file": cfg.source, "method": method, "analysis": analysis,
+        "model": cfg.name, "model_file": _portable(cfg.source), "method": method, "analysis": analysis,
         "n_modes": n_modes, "builder": builder_name(builder), "speeds_hz": [float(s) for s in requested],
         "cases": [{"name": c.name, "set": c.overrides} for c in cases],
         "config": config.to_dict(cfg), "refine": refine, "follow": follow, "labels": labels, "shortcut": shortcut,
@@ -262,6 +262,18 @@ def campbell(
         "seconds": time.perf_counter() - t0, "versions": versions(), "code": fingerprint,
     }
     return Fan(fans, meta)
+
+
+def _portable(source: str | None) -> str | None:
+    """A model file's path relative to the working directory when it lies below it (results stay
+    comparable between checkouts), else as given."""
+    if source is None:
+        return None
+    path = Path(source)
+    try:
+        return path.resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return source
 
 
 def versions() -> dict[str, str]:
