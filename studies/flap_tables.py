@@ -209,7 +209,8 @@ def diagnostics() -> list[str]:
     nu = {p: blade_modes.uniform_cantilever(p).frequencies[1] for p in (1.04, 1.08, 1.1, 1.12, 1.15)}
     similarity = blade_modes.similarity_parameter(1.15)
     p_at_caption = [brentq(lambda p, s=s: blade_modes.similarity_parameter(p) - s, 1.1, 1.2, xtol=1e-6)
-                    for s in (0.0145, 0.0155)]
+                    for s in (0.0145, 0.015)]
+    upper = blade_modes.similarity_parameter(1.155)
     out += ["", "* **Not the second frequency.** h9's second frequency is "
             + ", ".join(f"{v:.3f} at P = {p:g}" for p, v in nu.items()) +
             " (3/rev at P = 1.083; the text puts the resonance 'at P = 1.1'). Moving it alone, either way, "
@@ -221,10 +222,11 @@ def diagnostics() -> list[str]:
             "cells are very sensitive to the shapes' root boundary layer, which ref. 23's approximation gets "
             "only approximately. (Which of the two shapes matters more cannot be split this way: mixing shapes "
             "of different blades couples the modes.) Fig. 16 gives one data point of the report's own model: "
-            f"P = 1.15 at EI / (m Omega^2 R^4) = 0.015. h9's exact beam needs {similarity:.5f} for P = 1.15. Read "
-            f"as rounded, 0.0145 ... 0.0155 gives the exact beam P = {p_at_caption[0]:.4f} ... {p_at_caption[1]:.4f}, "
-            "printed 1.15 either way: the caption fits the exact beam and a shape shift of the diagnostic size "
-            "alike, so it does not decide between them.",
+            f"P = 1.15 at EI / (m Omega^2 R^4) = 0.015. h9's exact beam needs {similarity:.5f} for P = 1.15 and "
+            f"gives P = {p_at_caption[1]:.4f} at 0.015. Both numbers read as rounded (0.0145 ... 0.0155, "
+            f"1.145 ... 1.155), the exact beam fits them for EI / (m Omega^2 R^4) = 0.0145 ... {upper:.5f} "
+            f"(P = {p_at_caption[0]:.4f} ... 1.155). So the caption is consistent with the exact beam and "
+            "also with shapes up to ~0.005 stiffer in P, the size of the diagnostic shift: it does not decide.",
             "* **No 'peters-uniform' option.** The report states only the end points of ref. 23's "
             "approximation (Legendre polynomials at P = 1, nonrotating cantilever modes at P = inf, first "
             "frequency = P). It does not give the blending law, the second frequency or the shapes in "
