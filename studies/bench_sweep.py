@@ -8,7 +8,9 @@
   all eigenvalues); timed on ``--plain-points`` speeds and extrapolated per point.
 * Check: the shortcut's eigenvalues against a direct build at three speeds.
 
-Run: ``python studies/bench_sweep.py [--jobs 2] [--plain-points 3]``; prints seconds per point and ratio.
+Run: ``python studies/bench_sweep.py [--jobs 2] [--plain-points 3] [--log results/fans/bench_sweep.txt]``;
+prints seconds per point and ratio; ``--log`` also adds the lines, dated and with the load average, to the
+top of that file (the benchmark's record).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from __future__ import annotations
 import argparse
 import os
 import time
+from pathlib import Path
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -76,30 +79,49 @@ def main() -> None:
     ap.add_argument("--plain-points", type=int, default=3)
     ap.add_argument("--refine", type=int, default=0,
                     help="refinement rounds (0: exactly the 81 points the plain route would compute)")
+    ap.add_argument("--log", help="also record the lines at the top of this file (after its first line)")
     args = ap.parse_args()
+    lines: list[str] = []
+
+    def report(line: str) -> None:
+        print(line, flush=True)
+        lines.append(line)
+
     cfg = config.load("h9")
     speeds = parse_speeds(SPEEDS)
 
     t_blade, cpu_blade, _ = timed(config.load("blade_articulated"), speeds, 20, args.jobs, args.refine)
-    print(f"single blade, 81 speeds x 20 modes, jobs={args.jobs}: {t_blade:.1f} s wall, {cpu_blade:.1f} s CPU")
+    report(f"single blade, 81 speeds x 20 modes, jobs={args.jobs}: {t_blade:.1f} s wall, {cpu_blade:.1f} s CPU")
     t_h9, cpu_h9, fan = timed(cfg, speeds, N_MODES, args.jobs, args.refine)
     pts = fan.meta["points"]
-    print(f"h9 sweep: {len(speeds)} speeds x {N_MODES} modes, {pts['computed']} points ({pts['refinement']} "
+    report(f"h9 sweep: {len(speeds)} speeds x {N_MODES} modes, {pts['computed']} points ({pts['refinement']} "
           f"refinement, {pts['by_shortcut']} by shortcut), jobs={args.jobs}: {t_h9:.1f} s wall, {cpu_h9:.1f} s CPU, "
           f"{t_h9 / len(speeds):.3f} s per requested speed, {sum(fan.meta['flagged'].values())} flagged steps")
 
     worst = shortcut_check(cfg, [0.7, 3.3, 6.0])
-    print(f"shortcut vs direct build, modes above 0.5 Hz at 0.7/3.3/6.0 Hz: max rel. frequency diff {worst:.2e}")
+    report(f"shortcut vs direct build, modes above 0.5 Hz at 0.7/3.3/6.0 Hz: max rel. frequency diff {worst:.2e}")
 
     c0 = os.times()
     plain = [plain_point(cfg, s) for s in np.linspace(1.0, 7.0, args.plain_points)]
     c1 = os.times()
     t_plain = float(np.mean([t for t, _ in plain]))
     cpu_plain = (c1.user + c1.system - c0.user - c0.system) / args.plain_points
-    print(f"plain Exudyn route (ComputeODE2Eigenvalues, complex): {t_plain:.2f} s wall, {cpu_plain:.2f} s CPU "
+    report(f"plain Exudyn route (ComputeODE2Eigenvalues, complex): {t_plain:.2f} s wall, {cpu_plain:.2f} s CPU "
           f"per point ({args.plain_points} points), {len(plain[0][1])} eigenvalues each")
-    print(f"projected plain 81-speed fan: {t_plain * len(speeds):.0f} s wall; ratio plain/h9 = "
+    report(f"projected plain 81-speed fan: {t_plain * len(speeds):.0f} s wall; ratio plain/h9 = "
           f"{t_plain * len(speeds) / t_h9:.1f}x (wall), {cpu_plain * len(speeds) / cpu_h9:.1f}x (CPU)")
+    if args.log:
+        _record(Path(args.log), lines, args)
+
+
+def _record(path: Path, lines: list[str], args: argparse.Namespace) -> None:
+    """Insert a dated section with ``lines`` below the first line of ``path`` (newest first)."""
+    old = path.read_text().splitlines() if path.exists() else [f"# studies/bench_sweep.py, {os.cpu_count()} cores"]
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    section = [f"## {stamp}, --jobs {args.jobs} --plain-points {args.plain_points}, load average {load}", *lines, ""]
+    rest = "\n".join(old[1:]).strip("\n")
+    path.write_text("\n".join([old[0], "", *section, rest]).rstrip("\n") + "\n")
 
 
 if __name__ == "__main__":
