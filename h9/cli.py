@@ -14,6 +14,7 @@ import math
 import re
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from threadpoolctl import threadpool_limits
@@ -46,12 +47,26 @@ def _overrides(pairs: Sequence[str] | None) -> dict[str, Any]:
 
 
 def _add_model_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("model", help="model TOML file, or a bundled model name (h9, blade_articulated, blade_clamped)")
-    p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy) or mbs (Exudyn)")
-    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
-                   help="frozen (the paper's), mbc (multiblade coordinates) or floquet")
+    p.add_argument("model", help=f"model TOML file, or a bundled model name ({', '.join(config.bundled_models())})")
+    _add_method_analysis(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a configuration value, e.g. rotor.pitch_deg=15 (VALUE in TOML syntax)")
+
+
+def _add_method_analysis(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy, default) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+                   help="frozen (the paper's, default), mbc (multiblade coordinates) or floquet")
+
+
+def _out_dir(text: str) -> Path:
+    """The output directory ``text``, created now (before any computing), or a UsageError naming --out."""
+    path = Path(text)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise UsageError(f"--out {text}: cannot create the directory ({err.strerror or err})") from None
+    return path
 
 
 def _speed_hz(text: str) -> float:
@@ -67,9 +82,12 @@ def _speed_hz(text: str) -> float:
 
 def _positive_hz(text: str) -> float:
     """argparse type of a frequency limit: a finite number > 0 (Hz)."""
-    value = _speed_hz(text)
+    try:
+        value = _speed_hz(text)
+    except argparse.ArgumentTypeError:
+        value = 0.0
     if value == 0:
-        raise argparse.ArgumentTypeError(f"must be > 0 Hz, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0 Hz, got {text!r}")
     return value
 
 
@@ -97,6 +115,9 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
+    if args.frame != "fixed" and args.analysis == "frozen":
+        raise UsageError(f"--frame {args.frame}: only with --analysis mbc or floquet (the frozen analysis has "
+                         "one frame: blades relative to the hub, fuselage and suspension inertial)")
     cfg = config.load(args.model, _overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
     if args.blade_modes is not None:
@@ -106,10 +127,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
             raise UsageError("--blade-modes needs a positive integer and a model with blades")
         system = reduce(system, args.blade_modes)
     n_modes = args.n if args.n is not None else (DEFAULT_MODES_LARGE if system.n_dof > 600 else None)
-    try:
-        modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
-    except NotApplicable as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
-        raise UsageError(f"--analysis {args.analysis}: {err}") from None
+    modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
     records = modes.with_labels(args.labels).records()
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
@@ -171,7 +189,7 @@ def _cmd_flap(args: argparse.Namespace) -> int:
     if args.out is None:
         print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
         return 0
-    for path in res.write(args.out):
+    for path in res.write(_out_dir(args.out)):
         print(path)
     return 0
 
@@ -182,20 +200,18 @@ def _cmd_flap(args: argparse.Namespace) -> int:
 
 
 def _cmd_campbell(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from h9 import sweep
 
     if args.jobs < 1 or (args.n is not None and args.n < 1):
         raise UsageError("--jobs and --n must be positive integers")
     study = sweep.study_or_none(args.model)
     if study is not None:
-        cfg, speeds, cases = config.load(study.model), study.speeds_hz, study.cases
-        opts = {"method": args.method, "analysis": args.analysis, "labels": args.labels, **study.options}
+        cfg, speeds, cases, opts = config.load(study.model), study.speeds_hz, study.cases, _study_options(args, study)
     else:
+        cfg = config.load(args.model)
         if args.speeds is None:
             raise UsageError("--speeds START:STOP:STEP is required (or give a study file)")
-        cfg, speeds = config.load(args.model), sweep.parse_speeds(args.speeds)
+        speeds = sweep.parse_speeds(args.speeds)
         cases, opts = sweep.grid(sweep.parse_sets(args.set or [])), {"method": args.method, "analysis": args.analysis,
                                                                "labels": args.labels}
         for case in cases:  # validate every combination before the sweep starts
@@ -204,13 +220,17 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     opts.pop("n_modes", None)
     if args.blade_modes is not None and args.blade_modes < 1:
         raise UsageError(f"--blade-modes must be a positive integer, got {args.blade_modes}")
-    out = Path(args.out)
+    out = _out_dir(args.out)
+    scheduler = _scheduler(args.scheduler) if args.scheduler is not None else None
     try:
-        fan = sweep.campbell(cfg, speeds, cases, n_modes=n_modes, jobs=args.jobs, scheduler=args.scheduler,
+        fan = sweep.campbell(cfg, speeds, cases, n_modes=n_modes, jobs=args.jobs, scheduler=scheduler,
                              cache_dir=None if args.no_cache else out / ".h9cache", follow=args.follow,
                              progress=not args.quiet, blade_modes=args.blade_modes, **opts)
     except NotApplicable as err:  # the analysis does not apply (e.g. Floquet on the full H9)
         raise UsageError(f"--analysis {opts['analysis']}: {err}") from None
+    finally:
+        if scheduler is not None:
+            scheduler.close()
     paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
     p = fan.meta["points"]
     print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
@@ -221,6 +241,37 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     return 0
 
 
+def _study_options(args: argparse.Namespace, study: Any) -> dict[str, Any]:
+    """Run options of a study file, with the command line's where the file does not set them.
+
+    The file's speeds and cases are its own: --speeds and --set are refused. An option given on the
+    command line with a value other than its default must not contradict the file.
+    """
+    for flag, given in (("--speeds", args.speeds), ("--set", args.set)):
+        if given:
+            raise UsageError(f"{flag}: not with a study file ({args.model} sets speeds and cases)")
+    opts = {"method": args.method, "analysis": args.analysis, "labels": args.labels}
+    defaults = {"method": "fem", "analysis": "frozen", "labels": "paper"}
+    for key, value in study.options.items():
+        if key in opts and opts[key] not in (defaults[key], value):
+            raise UsageError(f"--{key} {opts[key]}: the study file {args.model} sets {key} = {value!r}")
+        if key == "n_modes" and args.n is not None and args.n != value:
+            raise UsageError(f"--n {args.n}: the study file {args.model} sets n_modes = {value}")
+    return {**opts, **study.options}
+
+
+def _scheduler(address: str) -> Any:
+    """A dask.distributed Client connected to ``address``, or a UsageError naming --scheduler."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UsageError("--scheduler needs dask.distributed: pip install -e \".[dist]\"") from None
+    try:
+        return Client(address, timeout="10s")
+    except (OSError, ValueError, TypeError) as err:
+        raise UsageError(f"--scheduler {address!r}: cannot connect ({str(err).splitlines()[0]})") from None
+
+
 def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
@@ -228,17 +279,26 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
 
     if args.mode < 1 or args.frames < 2:
         raise UsageError("--mode must be a positive integer and --frames at least 2")
+    from h9.geometry import drawable
+
+    out = _out_dir(args.out)
     cfg = config.load(args.model, _overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
+    if not drawable(system):
+        raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")
     modes = analyse(system, args.analysis, n_modes=args.mode + 4 if system.n_dof > 600 else None)
     if args.mode > len(modes):
         raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
-    for path in mode_shape_files(cfg, system, modes, args.mode - 1, args.out, frames=args.frames):
+    for path in mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames):
         print(path)
     return 0
 
 
 # --------------------------------------------------------------------------------------------------
+
+
+_NEGATIVE_LIST = re.compile(r"^-(inf|\d|\.\d)")
+"""Arguments that argparse must read as values (negative numbers and lists), not as options."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -253,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
     p.add_argument("--n", type=int, default=None,
                    help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
-    p.add_argument("--format", choices=("table", "json", "csv"), default="table")
+    p.add_argument("--format", choices=("table", "json", "csv"), default="table", help="output (default table)")
     _add_label_rule(p, "mode labels")
     _add_blade_modes(p)
     p.set_defaults(func=_cmd_modes)
@@ -262,18 +322,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%)")
     p.add_argument("table", choices=[f"table{n}" for n in TABLES])
-    p.add_argument("--method", choices=METHODS, default="fem")
-    p.add_argument("--analysis", choices=ANALYSES, default="frozen")
-    p.add_argument("--format", choices=("markdown", "csv"), default="markdown")
+    _add_method_analysis(p)
+    p.add_argument("--format", choices=("markdown", "csv"), default="markdown", help="output (default markdown)")
     p.set_defaults(func=_cmd_compare)
 
     p = sub.add_parser("campbell", help="Campbell and damping fans over rotor speed (and parameter cases)")
     _add_model_options(p)
     p.add_argument("--speeds", help="rotor speeds in Hz: START:STOP:STEP (STOP included) or a comma list")
     p.add_argument("--n", type=int, default=None, help="modes tracked (default 30; 60 for the helicopter)")
-    p.add_argument("--jobs", type=int, default=1, help="local worker processes")
-    p.add_argument("--scheduler", default=None, help="dask.distributed scheduler ADDRESS (instead of --jobs)")
-    p.add_argument("--out", default="campbell", help="output directory (campbell.csv, campbell.json, PNGs)")
+    p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--scheduler", default=None,
+                   help="dask.distributed scheduler ADDRESS (instead of --jobs; needs the dist extra)")
+    p.add_argument("--out", default="campbell",
+                   help="output directory (campbell.csv, campbell.json, PNGs; default ./campbell)")
     p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.h9cache")
     p.add_argument("--follow", choices=("label", "shape"), default="label",
                    help="a track keeps one label, handed over between branches at veerings (label, default), "
@@ -283,14 +344,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_label_rule(p, "the label column")
     _add_blade_modes(p)
+    p._negative_number_matcher = _NEGATIVE_LIST  # "--speeds -1:1:0.5" is a (bad) value, not an option
     p.set_defaults(func=_cmd_campbell)
 
     p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
     _add_model_options(p)
-    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz")
+    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
     p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
-    p.add_argument("--out", default="mode_shape", help="output directory")
-    p.add_argument("--frames", type=int, default=24, help="frames of the animation")
+    p.add_argument("--out", default="mode_shape", help="output directory (default ./mode_shape)")
+    p.add_argument("--frames", type=int, default=24, help="frames of the animation (default 24)")
     p.set_defaults(func=_cmd_mode_shape)
 
     p = sub.add_parser("flap", help="flap-response derivatives (NASA TN D-7856 harmonic balance)")
@@ -305,9 +367,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model", help="instead of the report's uniform blade: the blade of this model file, own modes")
     p.add_argument("--speed", type=_speed_hz, default=None, help="main-rotor speed in Hz (with --model)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a model value (with --model)")
-    p.add_argument("--format", choices=("json", "csv"), default="json", help="what is printed (without --out)")
+    p.add_argument("--format", choices=("json", "csv"), default="json",
+                   help="what is printed (without --out; default json)")
     p.add_argument("--out", help="write flap.json, flap.csv and the figure flap.png into this directory instead")
-    p._negative_number_matcher = re.compile(r"^-(inf|\d|\.\d)")  # LIST values such as -inf or -1.1:0.8:0.1
+    p._negative_number_matcher = _NEGATIVE_LIST  # LIST values such as -inf or -1.1:0.8:0.1
     p.set_defaults(func=_cmd_flap)
     return parser
 
@@ -321,6 +384,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return args.func(args)
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)
+        return 2
+    except NotApplicable as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
+        print(f"h9: error: --analysis {getattr(args, 'analysis', '')}: {err}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into head & co.
         sys.stderr.close()

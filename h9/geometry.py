@@ -55,6 +55,11 @@ def displacement_scale(system: LinearSystem, shape: np.ndarray, size_m: float) -
     return size_m / peak if peak > 0 else 0.0
 
 
+def drawable(system: LinearSystem) -> bool:
+    """Whether ``system`` has the blade node displacements a mode-shape picture is drawn from."""
+    return any(NODE.match(lab) for lab in system.dof_labels)
+
+
 def deformed(system: LinearSystem, shape: np.ndarray, phase: float, scale: float) -> Shape:
     """Positions at vibration phase ``phase`` (rad) of the complex ``shape`` times ``scale``."""
     nodes = [(m, i) for i, m in enumerate(system.dof_labels) if NODE.match(m)]

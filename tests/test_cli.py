@@ -1,6 +1,7 @@
 """The h9 command line: the public contract of GUIDE.md section 2 (modes, compare)."""
 
 import json
+from importlib import resources
 
 import pytest
 
@@ -94,6 +95,8 @@ def test_floquet_on_the_h9_with_reduced_blades(capsys):
     ["modes", "blade_articulated", "--speed", "nan"], ["modes", "blade_articulated", "--speed", "-1"],
     ["modes", "h9", "--speed", "inf"], ["mode-shape", "blade_articulated", "--speed", "fast"],
     ["campbell", "blade_articulated", "--speeds", "0:1:1", "--fmax", "0"],
+    ["campbell", "blade_articulated", "--speeds", "0:1:1", "--fmax", "-5"],
+    ["campbell", "blade_articulated", "--speeds", "-1:1:0.5"],
     ["flap", "--model", "blade_articulated", "--speed", "nan", "--mu", "0.1"],
 ])
 def test_bad_speeds_are_one_line_exit_2(capsys, argv):
@@ -107,3 +110,39 @@ def test_signed_numbers_do_not_flicker_at_zero():
     assert signed(-3e-13) == signed(0.0) == signed(-0.0) == "+0.0000"
     assert signed(-0.01836) == "-0.0184" and signed(0.21906, 3) == "+0.219"
     assert fixed(-4e-9) == "0.0000" and fixed(-0.01836, 3) == "-0.018"
+
+
+@pytest.mark.parametrize("argv,word", [
+    (["compare", "table3", "--analysis", "mbc"], "--analysis mbc"),  # MBC needs >= 3 blades
+    (["modes", "blade_clamped", "--speed", "6", "--analysis", "mbc"], "--analysis mbc"),
+    (["mode-shape", "blade_clamped", "--mode", "1", "--analysis", "mbc"], "--analysis mbc"),
+    (["modes", "ground_resonance", "--speed", "3", "--method", "mbs"], "method"),
+    (["mode-shape", "ground_resonance", "--mode", "1", "--speed", "3"], "no elastic blades"),
+    (["modes", "blade_articulated", "--speed", "6", "--frame", "rotating"], "--frame rotating"),
+    (["campbell", "blade_clamped", "--speeds", "1", "--scheduler", ""], "--scheduler"),
+])
+def test_inapplicable_requests_are_one_line_exit_2(capsys, argv, word):
+    """An analysis, model side, drawing or option that does not apply to the model: one line, exit 2."""
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and err.count("\n") == 1 and word in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", [["campbell", "blade_clamped", "--speeds", "1"],
+                                     ["mode-shape", "blade_clamped", "--mode", "1"],
+                                     ["flap", "--P", "inf", "--gamma", "5", "--mu", "0"]])
+def test_unusable_out_directory_is_refused_before_computing(capsys, tmp_path, command):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    code, _, err = run(capsys, *command, "--out", str(blocker / "sub"))
+    assert code == 2 and err.count("\n") == 1 and "--out" in err
+
+
+def test_study_file_and_command_line_do_not_contradict(capsys, tmp_path):
+    """A study file sets speeds and cases; a command-line option may add to it but not contradict it."""
+    study = tmp_path / "s.toml"
+    study.write_text('model = "blade.toml"\nspeeds = [1.0]\nmethod = "fem"\n')
+    (tmp_path / "blade.toml").write_text(resources.files("h9").joinpath("models/blade_clamped.toml").read_text())
+    for extra, word in ((["--speeds", "2"], "--speeds"), (["--set", "rotor.pitch_deg=30"], "--set"),
+                        (["--method", "mbs"], "--method mbs")):
+        code, _, err = run(capsys, "campbell", str(study), "--out", str(tmp_path / "o"), *extra)
+        assert code == 2 and err.count("\n") == 1 and word in err

@@ -32,7 +32,7 @@ from typing import Literal
 import exudyn as exu
 import numpy as np
 
-from h9.config import ModelConfig
+from h9.config import ConfigError, ModelConfig
 from h9.linear import LinearSystem
 from h9.mbs.coordinates import physical
 from h9.mbs.helicopter import helicopter_joints
@@ -75,7 +75,8 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     elif cfg.kind == "helicopter":
         joints = helicopter_joints(cfg, omega)
     else:
-        raise ValueError(f"the Exudyn side has no model of kind {cfg.kind!r}")
+        raise ConfigError(f"the Exudyn side has no model of kind {cfg.kind!r}; use --method fem", file=cfg.source,
+                          key="method")
     tree = build(joints)
     q = equilibrium_state(tree, equilibrium)
     free = [i for i, j in enumerate(joints) if not j.driven]
