@@ -110,10 +110,16 @@ def family_legend(ax: plt.Axes, names: Sequence[str], extra: Sequence[tuple[str,
     ax.legend(handles, labels, fontsize=7, loc="upper left", framealpha=0.9)
 
 
+def _speed_limits(ax: plt.Axes, speeds_hz: np.ndarray) -> None:
+    """x range of the sweep; a single speed gets +-0.5 Hz around it (its points stay visible)."""
+    lo, hi = float(np.min(speeds_hz)), float(np.max(speeds_hz))
+    ax.set_xlim((lo, hi) if hi > lo else (max(0.0, lo - 0.5), lo + 0.5))
+
+
 def frequency_axes(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: int = 1,
                    operating_hz: float | None = None, title: str = "") -> None:
     """Limits, labels, k/rev lines and the operating speed of a frequency fan."""
-    ax.set_xlim(float(np.min(speeds_hz)), float(np.max(speeds_hz)))
+    _speed_limits(ax, speeds_hz)
     ax.set_ylim(0, fmax)
     per_rev_lines(ax, speeds_hz, fmax, n_blades)
     _speed_axes(ax, operating_hz, "frequency [Hz]", title)
@@ -122,7 +128,7 @@ def frequency_axes(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: i
 def damping_axes(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray,
                  operating_hz: float | None = None, title: str = "") -> None:
     """Zero line, unstable shading, labels and the operating speed of a damping fan."""
-    ax.set_xlim(float(np.min(speeds_hz)), float(np.max(speeds_hz)))
+    _speed_limits(ax, speeds_hz)
     ax.axhline(0.0, color="k", lw=0.6)
     shade_unstable(ax, speeds_hz, damping)
     _speed_axes(ax, operating_hz, "damping ratio  -Re(λ)/|λ|  [-]", title)
