@@ -279,6 +279,8 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
 
     if args.mode < 1 or args.frames < 2:
         raise UsageError("--mode must be a positive integer and --frames at least 2")
+    if args.blade_modes is not None and args.blade_modes < 1:
+        raise UsageError(f"--blade-modes must be a positive integer, got {args.blade_modes}")
     from h9.geometry import drawable
 
     out = _out_dir(args.out)
@@ -286,7 +288,8 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     system = linear_system(cfg, args.speed, args.method)
     if not drawable(system):
         raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")
-    modes = analyse(system, args.analysis, n_modes=args.mode + 4 if system.n_dof > 600 else None)
+    n_modes = args.mode + 4 if system.n_dof > 600 else None
+    modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
     if args.mode > len(modes):
         raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
     for path in mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames):
@@ -353,6 +356,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
     p.add_argument("--out", default="mode_shape", help="output directory (default ./mode_shape)")
     p.add_argument("--frames", type=int, default=24, help="frames of the animation (default 24)")
+    _add_blade_modes(p)
     p.set_defaults(func=_cmd_mode_shape)
 
     p = sub.add_parser("flap", help="flap-response derivatives (NASA TN D-7856 harmonic balance)")

@@ -76,3 +76,14 @@ def test_reactionless_modes_are_the_same_in_frozen_and_exact() -> None:
         assert np.min(np.abs(exact - lam)) < 1e-6 * abs(lam)  # the eigen-solutions' accuracy (~1e-7)
     # not vacuous: some frozen modes have no exact counterpart within 0.1 %
     assert max(np.min(np.abs(exact - lam)) / abs(lam) for lam in frozen[10:40]) > 1e-3
+
+
+def test_analyse_with_reduced_blades_returns_full_coordinate_shapes():
+    """analyse(..., blade_modes=R) is the analysis of the reduced system, shapes mapped back (x = B y)."""
+    system = linear_system(config.load("h9"), 6.0)
+    reduced = reduce(system, 4)
+    direct = analyse(reduced, "frozen", 20)
+    modes = analyse(system, "frozen", 20, blade_modes=4)
+    assert modes.shapes.shape == (system.n_dof, 20)
+    assert np.array_equal(modes.eigenvalues, direct.eigenvalues) and modes.labels == direct.labels
+    assert np.allclose(modes.shapes, reduced.meta["reduction_basis"] @ direct.shapes)

@@ -119,6 +119,7 @@ def test_signed_numbers_do_not_flicker_at_zero():
     (["modes", "ground_resonance", "--speed", "3", "--method", "mbs"], "method"),
     (["mode-shape", "ground_resonance", "--mode", "1", "--speed", "3"], "no elastic blades"),
     (["modes", "blade_articulated", "--speed", "6", "--frame", "rotating"], "--frame rotating"),
+    (["mode-shape", "ground_resonance", "--mode", "1", "--speed", "3", "--blade-modes", "0"], "--blade-modes"),
     (["campbell", "blade_clamped", "--speeds", "1", "--scheduler", ""], "--scheduler"),
 ])
 def test_inapplicable_requests_are_one_line_exit_2(capsys, argv, word):

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from typing import Literal
 
-from h9.analysis import floquet, frozen, mbc
+from h9.analysis import floquet, frozen, mbc, reduction
+from h9.analysis.errors import NotApplicable
 from h9.linear import LinearSystem
 from h9.modes import Modes
 
@@ -27,8 +28,19 @@ FRAMES: tuple[str, ...] = ("fixed", "rotating")
 
 
 def analyse(system: LinearSystem, analysis: Analysis = "frozen", n_modes: int | None = None,
-            frame: Frame = "fixed") -> Modes:
-    """Modes of ``system`` by the chosen analysis. Raises ValueError if it does not apply."""
+            frame: Frame = "fixed", blade_modes: int | None = None) -> Modes:
+    """Modes of ``system`` by the chosen analysis. Raises ValueError if it does not apply.
+
+    ``blade_modes`` = R: analyse the system with every blade reduced to its R lowest hub-fixed modes
+    (:func:`h9.analysis.reduction.reduce`); the shapes are returned in ``system``'s own coordinates.
+    """
+    if blade_modes is not None:
+        if system.n_blades == 0:
+            raise NotApplicable("blade_modes (--blade-modes) needs a model with blades")
+        reduced = reduction.reduce(system, blade_modes)
+        modes = analyse(reduced, analysis, n_modes, frame)
+        return Modes(modes.eigenvalues, reduced.meta["reduction_basis"] @ modes.shapes, modes.family_energy,
+                     modes.labels)
     if frame not in FRAMES:
         raise ValueError(f"unknown frame {frame!r}; use one of {FRAMES}")
     if analysis == "frozen":

@@ -22,7 +22,6 @@ from threadpoolctl import threadpool_limits
 import h9
 from h9 import config
 from h9.analysis import analyse
-from h9.analysis.reduction import reduce
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
 from h9.modes import Modes
@@ -235,13 +234,8 @@ def compute_point(task: PointTask) -> PointResult:
     """
     with threadpool_limits(1, user_api="blas"):
         system, used = system_at(task)
-        if task.blade_modes is None:
-            modes = analyse(system, task.analysis, task.n_modes)
-        else:  # analyse the reduced system, report shapes in the full coordinates (same at every speed)
-            reduced = reduce(system, task.blade_modes)
-            modes = analyse(reduced, task.analysis, task.n_modes)
-            modes = Modes(modes.eigenvalues, reduced.meta["reduction_basis"] @ modes.shapes, modes.family_energy,
-                          modes.labels)
+        # with blade_modes the shapes come back in the full coordinates (the same at every speed)
+        modes = analyse(system, task.analysis, task.n_modes, blade_modes=task.blade_modes)
         weighted = mass_weighted(system, modes.shapes)
     classes = rotor_class(system, modes.shapes) if task.analysis != "mbc" else ("",) * len(modes)
     weighted = Modes(modes.eigenvalues, weighted, modes.family_energy, modes.labels)
