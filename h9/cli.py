@@ -207,6 +207,12 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     study = sweep.study_or_none(args.model)
     if study is not None:
         cfg, speeds, cases, opts = config.load(study.model), study.speeds_hz, study.cases, _study_options(args, study)
+        for case in cases:  # validate every case before the sweep starts; errors name the study file
+            try:
+                cfg.replace(**case.overrides)
+            except config.ConfigError as err:
+                raise config.ConfigError(f"{err.key}: {err.detail}" if err.key else err.detail, file=args.model,
+                                         key=f"case {case.name!r}") from None
     else:
         cfg = config.load(args.model)
         if args.speeds is None:

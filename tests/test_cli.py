@@ -147,3 +147,11 @@ def test_study_file_and_command_line_do_not_contradict(capsys, tmp_path):
                         (["--method", "mbs"], "--method mbs")):
         code, _, err = run(capsys, "campbell", str(study), "--out", str(tmp_path / "o"), *extra)
         assert code == 2 and err.count("\n") == 1 and word in err
+
+
+def test_a_bad_override_in_a_study_case_names_the_study_file_and_case(capsys, tmp_path):
+    study = tmp_path / "s.toml"
+    study.write_text('model = "blade_clamped"\nspeeds = [1.0]\n[[case]]\nname = "a"\nset = {"rotor.pich_deg" = 15.0}\n')
+    code, _, err = run(capsys, "campbell", str(study), "--out", str(tmp_path / "o"))
+    assert code == 2 and err.count("\n") == 1
+    assert f"{study}: case 'a': rotor.pich_deg: unknown key" in err and "pitch_deg" in err

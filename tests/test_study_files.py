@@ -11,7 +11,7 @@ import pytest
 from h9 import config
 from h9.cli import main
 from h9.config import ConfigError
-from h9.sweep.cases import STUDY_KEYS, Case, load_study, study_or_none
+from h9.sweep.cases import STUDY_KEYS, Case, load_study, parse_speeds, study_or_none
 
 HEAD = 'model = "blade_clamped"\nspeeds = "0:1:1"\n'
 
@@ -174,3 +174,10 @@ def test_tiny_study_sweep_with_a_bundled_model(tmp_path, capsys):
     assert main(["campbell", str(path), "--out", str(out), "--quiet", "--no-cache"]) == 0, capsys.readouterr().err
     rows = list(csv.DictReader((out / "campbell.csv").open()))
     assert {row["case"] for row in rows} == {"a15"}
+
+
+def test_repeated_speeds_are_refused():
+    """"1,1,1" used to report three speeds and compute one."""
+    with pytest.raises(ConfigError, match="distinct"):
+        parse_speeds("1,1,1")
+    assert list(parse_speeds("2,1")) == [2.0, 1.0]

@@ -59,7 +59,10 @@ def _speeds(value: Any, key: str, file: Path | None) -> np.ndarray:
     speeds = np.array(values, dtype=float)
     if not np.all(np.isfinite(speeds)) or np.any(speeds < 0):
         raise ConfigError(f"speeds must be finite and >= 0 Hz, got {value!r}", file=file, key=key)
-    return np.round(speeds, 12)
+    speeds = np.round(speeds, 12)
+    if len(np.unique(speeds)) < len(speeds):
+        raise ConfigError(f"speeds must be distinct, got {value!r}", file=file, key=key)
+    return speeds
 
 
 def _is_number(value: Any) -> bool:
