@@ -143,6 +143,27 @@ class BladeConfig:
                 file=file,
                 key="blade.root_stiff_end_m",
             )
+        pieces = len(self.breakpoints_m) - 1
+        if self.n_elements < pieces:
+            raise ConfigError(
+                f"must be at least {pieces} (one FE element or more on each piece between root, hinges, "
+                f"bearing, stiff-root end and tip), got {self.n_elements}",
+                file=file,
+                key="blade.n_elements",
+            )
+
+    @property
+    def breakpoints_m(self) -> list[float]:
+        """Radii where the FE mesh must have a node: root, hinges, bearing, stiff-root end (if > 0), tip.
+
+        The same rule as :func:`h9.structure.sections.breakpoints`; every piece between two of them
+        gets at least one element (:func:`h9.structure.blade.mesh`).
+        """
+        pts = {0.0, self.length_m}
+        pts.update(x for x in (self.flap_hinge_m, self.lag_hinge_m, self.pitch_bearing_m) if x is not None)
+        if self.root_stiff_end_m > 0:
+            pts.add(self.root_stiff_end_m)
+        return sorted(pts)
 
 
 @dataclass(frozen=True)

@@ -163,3 +163,29 @@ def test_parse_number_list():
         with pytest.raises(config.ConfigError, match="--x") as err:
             config.parse_number_list(bad, "--x")
         assert "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("drop,overrides,pieces", [
+    ((), {}, 4),  # root, flap hinge, lag hinge, bearing, tip
+    ((), {"blade.root_stiff_end_m": 1.0}, 5),
+    ((), {"blade.root_stiff_end_m": 0.75}, 4),  # on the bearing: no extra piece
+    (("flap_hinge_m", "lag_hinge_m", "pitch_bearing_m"), {}, 1),  # clamped
+])
+def test_n_elements_at_least_one_per_piece(tmp_path, drop, overrides, pieces):
+    """The FE mesh puts a node on every hinge, the bearing and the stiff-root end: one element per piece."""
+    from h9.structure.blade import blade_matrices
+    from h9.structure.sections import breakpoints
+
+    text = "\n".join(line for line in GOOD_BLADE.splitlines() if line.split(" ")[0] not in drop)
+    if pieces > 1:
+        expect_error(tmp_path, text, "blade.n_elements", f"must be at least {pieces} (one FE element",
+                     {**overrides, "blade.n_elements": pieces - 1})
+    cfg = config.load(write(tmp_path, text), {**overrides, "blade.n_elements": pieces})
+    assert cfg.blade.breakpoints_m == breakpoints(cfg.blade)
+    assert len(blade_matrices(cfg.blade, 0.0, 0.0).node_x) == pieces + 1  # the smallest mesh assembles
+
+
+def test_cli_too_few_elements_exits_2(capsys):
+    assert main(["modes", "blade_articulated", "--set", "blade.n_elements=3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "blade.n_elements: must be at least 4" in err and "blade_articulated.toml" in err
