@@ -136,6 +136,13 @@ class BladeConfig:
                     file=file,
                     key=key,
                 )
+            if key == "blade.lag_hinge_m" and x == self.flap_hinge_m:
+                raise ConfigError(
+                    f"must not coincide with blade.flap_hinge_m ({x:g} m): the FE and MBS blades take one hinge "
+                    "per node or station",
+                    file=file,
+                    key=key,
+                )
             last_key, last = key, x
         if self.root_stiff_end_m >= self.length_m:
             raise ConfigError(

@@ -129,6 +129,12 @@ def test_hinges_in_wrong_order(tmp_path):
                  "inboard of blade.flap_hinge_m")
 
 
+def test_coincident_flap_and_lag_hinge(tmp_path):
+    """Neither blade model has a node for two hinges at one radius (was a ValueError traceback)."""
+    expect_error(tmp_path, GOOD_BLADE.replace("lag_hinge_m = 0.5", "lag_hinge_m = 0.25"), "blade.lag_hinge_m",
+                 "must not coincide with blade.flap_hinge_m")
+
+
 def test_bad_choice_and_bad_override(tmp_path):
     expect_error(tmp_path, GOOD_BLADE, "rotor.pitch_dg", "did you mean 'pitch_deg'", {"rotor.pitch_dg": 3.0})
     expect_error(tmp_path, GOOD_BLADE, "suspension.factor", "no [suspension] section", {"suspension.factor": 10})
