@@ -48,6 +48,20 @@ def _any(default: Any = dataclasses.MISSING, doc: str = "") -> Any:
     return field(default=default, metadata=_check("any", doc=doc))
 
 
+MAX_BLADES = 12
+"""Upper bound on ``rotor.n_blades``. Real main rotors have at most 8 blades (Mi-26); the models' matrices
+grow with the square of the count (``rotor.n_blades = 1000`` asked for 280 GiB)."""
+
+MAX_TAIL_BLADES = 20
+"""Upper bound on ``tail_rotor.n_blades`` (shrouded fans have up to 13). The count is not modelled (the tail
+rotor is an axisymmetric spinning body); the bound only keeps absurd values out."""
+
+MAX_ROTOR_PIECES = 1000
+"""Upper bound on ``n_blades * n_elements`` and ``n_blades * n_segments``. The matrices are dense: one blade
+of 1024 elements takes 4.6 GB and 130 s in ``h9 modes``, one of 1024 segments 1.3 GB and 96 s (the paper's
+blades have 32 elements, 64 segments)."""
+
+
 # --------------------------------------------------------------------------------------------------
 # Sections
 # --------------------------------------------------------------------------------------------------
@@ -203,6 +217,9 @@ class RotorConfig:
     azimuth_deg: float = _any(0.0, doc="azimuth of blade 1 at the linearization instant")
 
     def validate(self, file: str | None) -> None:
+        if self.n_blades > MAX_BLADES:
+            raise ConfigError(f"must be at most {MAX_BLADES} (real main rotors have at most 8 blades), "
+                              f"got {self.n_blades}", file=file, key="rotor.n_blades")
         for key in ("pitch_deg", "delta3_deg"):
             if abs(getattr(self, key)) >= 90.0:
                 raise ConfigError(f"must lie in (-90, 90) deg, got {getattr(self, key):g}", file=file,
@@ -252,6 +269,9 @@ class TailRotorConfig:
     spin_sign: float = _any(1.0, doc="+1: spin vector along +y, -1: along -y")
 
     def validate(self, file: str | None) -> None:
+        if self.n_blades > MAX_TAIL_BLADES:
+            raise ConfigError(f"must be at most {MAX_TAIL_BLADES}, got {self.n_blades}", file=file,
+                              key="tail_rotor.n_blades")
         if self.spin_sign not in (1.0, -1.0):
             raise ConfigError(f"must be 1 or -1, got {self.spin_sign:g}", file=file, key="tail_rotor.spin_sign")
 
@@ -433,6 +453,16 @@ def _validate_model(cfg: ModelConfig, file: str | None) -> None:
         for s in ("suspension", "tail_rotor"):
             if getattr(cfg, s) is not None:
                 raise ConfigError(f"[{s}] needs a [fuselage] section", file=file, key=s)
+    if cfg.blade is not None:
+        n_blades = cfg.rotor.n_blades
+        for name, n in (("n_elements", cfg.blade.n_elements), ("n_segments", cfg.blade.n_segments)):
+            if n_blades * n > MAX_ROTOR_PIECES:
+                raise ConfigError(
+                    f"must be at most {MAX_ROTOR_PIECES // n_blades} with rotor.n_blades = {n_blades} "
+                    f"(n_blades * {name} <= {MAX_ROTOR_PIECES} bounds the dense matrices), got {n}",
+                    file=file,
+                    key=f"blade.{name}",
+                )
 
 
 BUNDLED_MODELS = Path(__file__).parent / "models"

@@ -191,7 +191,32 @@ def test_n_elements_at_least_one_per_piece(tmp_path, drop, overrides, pieces):
     assert len(blade_matrices(cfg.blade, 0.0, 0.0).node_x) == pieces + 1  # the smallest mesh assembles
 
 
-def test_cli_too_few_elements_exits_2(capsys):
+@pytest.mark.parametrize("model,overrides,key,fragment", [
+    ("h9", {"rotor.n_blades": 1000}, "rotor.n_blades", "must be at most 12 (real main rotors"),
+    ("ground_resonance", {"rotor.n_blades": 13}, "rotor.n_blades", "must be at most 12"),
+    ("h9", {"tail_rotor.n_blades": 21}, "tail_rotor.n_blades", "must be at most 20"),
+    ("blade_articulated", {"blade.n_elements": 1001}, "blade.n_elements", "at most 1000 with rotor.n_blades = 1"),
+    ("h9", {"blade.n_elements": 201}, "blade.n_elements", "at most 200 with rotor.n_blades = 5"),
+    ("h9", {"rotor.n_blades": 12, "blade.n_segments": 84}, "blade.n_segments", "at most 83 with rotor.n_blades = 12"),
+    ("blade_clamped", {"blade.n_segments": 10**6}, "blade.n_segments", "n_blades * n_segments <= 1000"),
+])
+def test_counts_that_scale_memory_are_bounded(model, overrides, key, fragment):
+    with pytest.raises(config.ConfigError) as err:
+        config.load(model, overrides)
+    assert err.value.key == key and fragment in str(err.value) and f"{model}.toml" in str(err.value)
+
+
+def test_counts_at_their_bounds_load():
+    assert config.load("h9", {"rotor.n_blades": 12, "blade.n_segments": 83}).rotor.n_blades == 12
+    assert config.load("h9", {"blade.n_elements": 200, "blade.n_segments": 200}).blade.n_elements == 200
+    assert config.load("blade_articulated", {"blade.n_elements": 1000, "blade.n_segments": 1000})
+    assert config.load("h9", {"tail_rotor.n_blades": 20}).tail_rotor.n_blades == 20
+
+
+def test_cli_too_few_elements_or_too_many_blades_exits_2(capsys):
     assert main(["modes", "blade_articulated", "--set", "blade.n_elements=3"]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "blade.n_elements: must be at least 4" in err and "blade_articulated.toml" in err
+    assert main(["modes", "h9", "--set", "rotor.n_blades=1000"]) == 2  # was a 280 GiB allocation
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "rotor.n_blades: must be at most 12" in err and "h9.toml" in err
