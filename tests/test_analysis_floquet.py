@@ -135,8 +135,8 @@ def test_floquet_refuses_what_it_cannot_do() -> None:
     sys = rotor([BLADE] * 5, ANISOTROPIC, 25.0)
     with pytest.raises(NotApplicable, match="at_azimuth"):
         analyse(replace(sys, at_azimuth=None), "floquet")
-    with pytest.raises(NotApplicable, match="impractical"):
-        analyse(rotor([BLADE] * (floquet.MAX_STATES // 2), ANISOTROPIC, 25.0), "floquet")
+    with pytest.raises(NotApplicable, match="impractical.*at least 64 Magnus steps.*--blade-modes R"):
+        analyse(rotor([BLADE] * 1000, ANISOTROPIC, 25.0), "floquet")  # 2004 states: 64 steps are too many
     with pytest.raises(NotApplicable, match="speed > 0"):
         analyse(rotor([BLADE] * 5, ANISOTROPIC, 0.0), "floquet")
 
@@ -160,3 +160,43 @@ def test_elastic_fem_blades_on_a_fixed_hub_reduced() -> None:
     for analysis in ("mbc", "floquet"):
         got = analyse(red, analysis, frame="rotating").eigenvalues
         np.testing.assert_allclose(np.sort(got.imag), np.sort(frozen.imag), rtol=1e-7)
+
+
+@pytest.fixture(scope="module")
+def blade() -> LinearSystem:
+    from h9 import build, config
+
+    return build.linear_system(config.load("blade_articulated"), 6.0)
+
+
+def test_stiff_blade_is_refused_before_integrating(blade: LinearSystem) -> None:
+    """The audit's case: one articulated blade on a fixed hub at 6 Hz (388 states, axial modes near
+    1.2e6 rad/s) needs ~389,000 steps, hours; it is refused at once, naming the steps, the stiff mode and
+    the frozen analysis (exact there: only blade DOFs)."""
+    import time
+
+    steps, seconds, rho = floquet.cost(blade)
+    assert steps > 300_000 and rho > 1e6 and seconds > 3600
+    start = time.perf_counter()
+    with pytest.raises(NotApplicable, match=rf"{steps:,} Magnus steps per revolution.*rad/s.*use frozen$"):
+        analyse(blade, "floquet")
+    assert time.perf_counter() - start < 5.0
+
+
+def test_budget_override_and_frozen_exact_for_the_blade(blade: LinearSystem) -> None:
+    """budget_s on the blade reduced to its 4 lowest modes (1120 steps, ~0.06 s estimated): below the
+    estimate NotApplicable (before the fit: no at_azimuth needed), above it the default's result, which is
+    the frozen one (what the refusal above says); an explicit n_steps is estimated and checked too."""
+    from h9.analysis.reduction import reduce
+
+    red = reduce(blade, 4)
+    steps, seconds, rho = floquet.cost(red)
+    assert steps == floquet.steps_per_revolution(rho, 1.0 / 6.0) > 2 * floquet.N_SAMPLES and seconds < 1.0
+    with pytest.raises(NotApplicable, match=f"{steps:,} Magnus steps per revolution"):
+        floquet.analyse(replace(red, at_azimuth=None), budget_s=0.5 * seconds)
+    default = floquet.analyse(red).eigenvalues
+    np.testing.assert_array_equal(floquet.analyse(red, budget_s=2 * seconds).eigenvalues, default)
+    np.testing.assert_allclose(default, analyse(red, "frozen").eigenvalues, rtol=1e-8)
+    with pytest.raises(NotApplicable, match=r"10000000 Magnus steps \(n_steps\)"):
+        floquet.analyse(red, n_steps=10**7)
+    assert floquet.step_seconds(1964) > 1.0 > floquet.step_seconds(104)  # the full and the reduced H9

@@ -13,11 +13,12 @@ kinetic energy decides, lambda + i h Omega. The coordinates in which that is jud
   DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 or unequally spaced blades
   always use these.
 
-Cost: one step costs three evaluations of A and an exponential of the 2n x 2n state matrix, and some
-hundred to a thousand steps are needed per revolution (more with stiff modes). Measured on the H9
-(results/stability/floquet_cost.md): 0.005-0.01 s per step at 144 states, 0.016 s at 224, 6.6 s at
-the full H9's 1964 states (two hours for 1024 steps). :func:`analyse` refuses systems above MAX_STATES; reduce them
-first with :func:`h9.analysis.reduction.reduce`.
+Cost: one step costs three evaluations of A and an exponential of the 2n x 2n state matrix, and the
+step rule h max|eig A| <= 0.5 sets the number of steps per revolution: some hundred to a few thousand
+for a reduced H9, hundreds of thousands when stiff modes stay in (axial blade modes near 1e6 rad/s).
+:func:`analyse` estimates the run time from both (:func:`step_seconds`, :func:`cost`) and refuses
+anything above ``budget_s`` (default BUDGET_S) before integrating; reduce large systems first with
+:func:`h9.analysis.reduction.reduce` (results/stability/floquet_cost.md has measured H9 costs).
 """
 
 from __future__ import annotations
@@ -38,8 +39,16 @@ from h9.modes import Modes, _normalise, _one_per_pair, family_energy, label_mode
 
 Frame = Literal["fixed", "rotating"]
 
-MAX_STATES = 600
-"""Largest first-order system :func:`analyse` integrates (minutes per revolution beyond this)."""
+BUDGET_S = 120.0
+"""Default largest estimated monodromy run time (s) :func:`analyse` accepts: two minutes on one core."""
+
+N_SAMPLES = 32
+"""Default number of samples of Phi(t) per revolution (the step count is a multiple of it)."""
+
+_STEP_S_N2, _STEP_S_N3 = 2e-7, 6e-10
+"""s per Magnus step = a N^2 + c N^3 (N states): fitted to the best of 3 single-BLAS-thread runs at the
+rule's step on a 2-core Xeon, within 30 % from N = 104 to 1964 (0.0038, 0.013, 0.027, 0.053, 0.13,
+0.25, 5.4 s at N = 104, 204, 294, 384, 554, 704, 1964); a N^2 is the coefficient series and overhead."""
 
 _GAUSS = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
 
@@ -69,21 +78,40 @@ def magnus6_step(A1: np.ndarray, A2: np.ndarray, A3: np.ndarray, h: float) -> np
     return sla.expm(omega)
 
 
-def monodromy(periodic: PeriodicSystem, n_steps: int | None = None, n_samples: int = 32) -> Monodromy:
+def _period_s(system: LinearSystem) -> float:
+    """One revolution (s); NotApplicable at rest."""
+    if not system.omega_rad_s > 0:
+        raise NotApplicable("Floquet analysis needs a turning rotor (speed > 0); at rest the system is "
+                            "time-invariant: use frozen")
+    return 2.0 * math.pi / system.omega_rad_s
+
+
+def spectral_radius(A: np.ndarray) -> float:
+    """max |eig A| (rad/s for a state matrix)."""
+    return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+
+def steps_per_revolution(rho: float, period_s: float, n_samples: int = N_SAMPLES) -> int:
+    """The step rule: the smallest multiple of n_samples (at least 2 n_samples) with h * rho <= 0.5."""
+    return max(2, math.ceil(rho * period_s / 0.5 / n_samples)) * n_samples
+
+
+def step_seconds(n_states: int) -> float:
+    """Estimated time (s) of one Magnus step on ``n_states`` first-order states, one core."""
+    return _STEP_S_N2 * n_states**2 + _STEP_S_N3 * n_states**3
+
+
+def monodromy(periodic: PeriodicSystem, n_steps: int | None = None, n_samples: int = N_SAMPLES) -> Monodromy:
     """Integrate Phi' = A(t) Phi, Phi(0) = I over one revolution (``n_steps`` Magnus steps).
 
-    By default n_steps is the smallest multiple of n_samples with h * max|eig A(psi0)| <= 0.5.
+    By default n_steps is :func:`steps_per_revolution` of max|eig A(psi0)|. No cost check: see :func:`analyse`.
     """
     base = periodic.base
     w = base.omega_rad_s
-    if not w > 0:
-        raise NotApplicable("Floquet analysis needs a turning rotor (speed > 0); at rest the system is "
-                         "time-invariant: use frozen")
-    T = 2.0 * math.pi / w
+    T = _period_s(base)
     psi0 = periodic.psi0
     if n_steps is None:
-        rho = float(np.max(np.abs(np.linalg.eigvals(periodic.state_matrix(psi0)))))
-        n_steps = max(2, math.ceil(rho * T / 0.5 / n_samples)) * n_samples
+        n_steps = steps_per_revolution(spectral_radius(periodic.state_matrix(psi0)), T, n_samples)
     if n_steps % n_samples:
         raise ValueError(f"n_steps ({n_steps}) must be a multiple of n_samples ({n_samples})")
     n = base.n_dof
@@ -172,16 +200,66 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
     return resolved, V[: system.n_dof]
 
 
+def _duration(seconds: float) -> str:
+    for unit, size in (("h", 3600.0), ("min", 60.0)):
+        if seconds >= size:
+            return f"{seconds / size:.1f} {unit}"
+    return f"{seconds:.2g} s"
+
+
+def cost(system: LinearSystem, n_steps: int | None = None, limit_s: float = math.inf) -> tuple[int, float, float]:
+    """(steps, estimated seconds, spectral radius in rad/s) of the monodromy integration of ``system``.
+
+    Steps as :func:`monodromy` takes them (``n_steps``, or the step rule at the system's own azimuth). When
+    even the fewest steps the rule allows (2 N_SAMPLES) exceed ``limit_s``, that lower bound is returned with
+    rho = NaN, without the eigenvalues (seconds on the full H9).
+    """
+    per_step = step_seconds(2 * system.n_dof)
+    if n_steps is not None:
+        return n_steps, n_steps * per_step, math.nan
+    if 2 * N_SAMPLES * per_step > limit_s:
+        return 2 * N_SAMPLES, 2 * N_SAMPLES * per_step, math.nan
+    rho = spectral_radius(system.state_matrix())
+    steps = steps_per_revolution(rho, _period_s(system))
+    return steps, steps * per_step, rho
+
+
+def _check_cost(system: LinearSystem, n_steps: int | None, budget_s: float) -> None:
+    """NotApplicable if the integration is estimated to take longer than ``budget_s``."""
+    _period_s(system)
+    steps, seconds, rho = cost(system, n_steps, budget_s)
+    if seconds <= budget_s:
+        return
+    n = 2 * system.n_dof
+    if n_steps is not None:
+        why = f"{steps} Magnus steps (n_steps)"
+    elif math.isnan(rho):
+        why = f"at least {steps} Magnus steps (the fewest it takes)"
+    else:
+        why = (f"{steps:,} Magnus steps per revolution (step rule h |lambda| <= 0.5; stiffest mode "
+               f"|lambda| = {rho:.3g} rad/s)")
+    msg = (f"Floquet on {n} states is impractical here: {why}, est. {_duration(seconds)} at "
+           f"{step_seconds(n):.2g} s per step (budget {_duration(budget_s)}, floquet.analyse budget_s); ")
+    if system.n_blades and np.all(system.blade_index >= 0):
+        msg += ("this system has only blade DOFs (blades on a fixed hub), so it is time-invariant in the "
+                "rotating frame and the frozen analysis is exact: use frozen")
+        if system.n_blades >= 3:
+            msg += " (or mbc for fixed-frame frequencies)"
+    else:
+        msg += ("use mbc, or reduce the blades to a few modes first (h9.analysis.reduction.reduce, or "
+                "--blade-modes R on the command line)")
+    raise NotApplicable(msg)
+
+
 def analyse(system: LinearSystem, n_modes: int | None = None, frame: Frame = "fixed",
-            n_steps: int | None = None) -> Modes:
+            n_steps: int | None = None, budget_s: float = BUDGET_S) -> Modes:
     """Floquet modes of ``system`` (needs ``at_azimuth``), frequencies resolved in ``frame``.
 
     Shapes are the displacement part of the Floquet eigenvector at t = 0 in the model's coordinates.
+    ``budget_s``: largest estimated integration time (s, :func:`cost`) accepted, else NotApplicable
+    before integrating; ``math.inf`` accepts anything.
     """
-    if 2 * system.n_dof > MAX_STATES:
-        raise NotApplicable(f"Floquet on {2 * system.n_dof} states is impractical (limit {MAX_STATES}); use mbc, or "
-                         "reduce the blades to a few modes first (h9.analysis.reduction.reduce, or "
-                         "--blade-modes R on the command line)")
+    _check_cost(system, n_steps, budget_s)
     periodic = PeriodicSystem.from_system(system)
     mono = monodromy(periodic, n_steps)
     lam, vec = exponents(system, mono, frame)
