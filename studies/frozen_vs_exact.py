@@ -180,10 +180,13 @@ def floquet_cost(method: str) -> str:
     t0 = time.perf_counter()
     floquet.magnus6_step(A, A, A, 1e-4)
     step = time.perf_counter() - t0
+    rule, _, rho = floquet.cost(full)
     lines += ["", f"Unreduced ({full.n_dof} DOFs, {2 * full.n_dof} states): one Magnus step takes {step:.1f} s, "
-              f"so 1024 steps would take about {1024 * step / 60:.0f} min: impractical; MBC on the full system "
-              "takes seconds. Floquet is practical up to a few hundred states (a reduced H9, dissimilar or "
-              "two-bladed rotors of that size); the cost grows as states^3.", ""]
+              f"so even 1024 steps would take about {1024 * step / 60:.0f} min, and the default step rule "
+              f"(h max|lambda| <= 0.5, max|lambda| = {rho:.3g} rad/s: the stiff axial modes) asks for {rule:,}: "
+              "impractical, and `floquet.analyse` refuses it (its cost estimate exceeds the 2-minute budget); MBC "
+              "on the full system takes seconds. The table's step counts are set by hand: far fewer steps than the "
+              "rule already give the errors shown. The cost grows as states^3.", ""]
     return "\n".join(lines)
 
 
