@@ -8,8 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from h9 import config
 from h9.cli import main
 from h9.flap import KEYS, derivatives, parse_list, tables
+from h9.flap.api import blade_derivatives, from_arguments, mu_limit
 
 
 @pytest.mark.parametrize("text,expected", [
@@ -71,11 +73,80 @@ def test_cli_csv_and_negative_lists(capsys):
     (["--P", "1.2", "--gamma", "5", "--mu", "0", "--modes", "9"], "--modes"),
     (["--gamma", "5", "--mu", "0"], "--P"),
     (["--P", "1.2", "--gamma", "5", "--mu", "0", "--set", "rotor.delta3_deg=0"], "--set"),
+    (["--P", "1.1", "--gamma", "5", "--mu", "0.1", "--speed", "6"], "--speed: only with --model"),
+    (["--model", "blade_articulated", "--speed", "6", "--mu", "0", "--theta-q", "1"], "--theta-q: not with --model"),
+    (["--P", "1.1", "--gamma", "5", "--mu", "1e6"], "--mu: must lie in 0 ... 1.6 (N = 3 harmonics"),
+    (["--P", "1.1", "--gamma", "5", "--mu", "2.1", "--harmonics", "6"], "--mu: must lie in 0 ... 2 (N = 6"),
+    (["--model", "blade_articulated", "--speed", "6", "--mu", "0:2:0.1"], "--mu: must lie in 0 ... 1.6"),
+    (["--model", "h9", "--speed", "6", "--mu", "0.1", "--modes", "50"], "--modes: must be 1..5, got 50"),
+    (["--model", "blade_articulated", "--speed", "6", "--mu", "0", "--harmonics", "16"], "--harmonics: must be 1..15"),
+    (["--model", "ground_resonance", "--speed", "3", "--mu", "0.1"], "--model: "),
+    (["--model", "blade_clamped", "--set", "blade.n_elements=1", "--speed", "6", "--mu", "0", "--modes", "5"],
+     "--modes: the blade has only 2 flap modes"),
+    (["--P", "1.0001", "--gamma", "5", "--mu", "0"], "--P: a clamped blade of 32 elements has P >= 1.0027"),
 ])
 def test_cli_bad_input_exits_2_with_one_line(argv, word, capsys):
     assert main(["flap", *argv]) == 2
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and word in err
+    assert "\n" not in err and err.startswith(f"h9: error: {word}")
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"mu": "0", "P": "1.2", "gamma": "5", "speed_hz": 6.0},
+    {"mu": "0", "P": "1.2", "gamma": "5", "n_modes": 0},
+    {"mu": "0", "P": "1.2", "gamma": "5", "n_harmonics": 99},
+    {"mu": "0", "P": "1.2", "gamma": "5", "theta_q": "nan"},
+    {"mu": "0", "P": "1.2", "gamma": "5", "alpha_c": "constant"},
+    {"mu": "1.61", "P": "1.2", "gamma": "5"},
+    {"mu": "0", "model": "blade_articulated", "speed_hz": 6.0, "theta_q": "-0.5"},
+    {"mu": "0", "model": "blade_articulated", "speed_hz": 6.0, "n_modes": 6},
+    {"mu": "0", "model": "blade_articulated", "speed_hz": 6.0, "n_harmonics": 0},
+    {"mu": "0", "model": "ground_resonance", "speed_hz": 3.0},
+])
+def test_from_arguments_messages_start_with_the_argument(kwargs):
+    if "model" in kwargs:
+        kwargs = {**kwargs, "model": config.load(kwargs["model"])}
+    with pytest.raises(ValueError) as err:
+        from_arguments(**kwargs)
+    assert str(err.value).startswith("--") and ": " in str(err.value) and "\n" not in str(err.value)
+
+
+def test_mu_bound_at_its_edge():
+    """mu_limit(N): 1.6 below 6 harmonics, 2 from 6 on; the same in derivatives and blade_derivatives."""
+    assert [mu_limit(n) for n in (1, 3, 5, 6, 15)] == [1.6, 1.6, 1.6, 2.0, 2.0]
+    assert len(from_arguments("0:1.6:0.2", "1.15", "5").records) == 9
+    assert len(derivatives([1.15], [5.0], [0.2 * 8], n_harmonics=3).records) == 1  # 1.6000000000000001
+    assert from_arguments("2", "1.15", "5", n_harmonics=6).records[0]["mu"] == 2.0
+    with pytest.raises(ValueError, match="^mu: must lie in 0 ... 1.6"):
+        derivatives([1.15], [5.0], [1.7])
+    with pytest.raises(ValueError, match="^mu: must lie in 0 ... 2 "):
+        derivatives([1.15], [5.0], [2.5], n_harmonics=6)
+    with pytest.raises(ValueError, match="^mu: must lie in 0 ... 1.6"):
+        blade_derivatives(config.load("blade_articulated"), 6.0, [1.7])
+
+
+def test_mu_limit_is_where_three_harmonics_stop_converging():
+    """P = 1.15, gamma = 5, CT_theta0 against 15 harmonics: N = 3 is close at mu = 1.6, a quarter off at 2."""
+    from h9.flap.balance import solve
+    from h9.flap.blade_modes import uniform_cantilever
+
+    blade = uniform_cantilever(1.15)
+
+    def ct(mu, n):
+        return solve(blade, 5.0, mu, n_harmonics=n).derivatives()["CT_theta0"]
+
+    assert ct(1.6, 3) == pytest.approx(ct(1.6, 15), rel=0.01)
+    assert ct(2.0, 3) < 0.8 * ct(2.0, 15)  # 2.88 against 3.79
+    assert ct(2.0, 6) == pytest.approx(ct(2.0, 15), rel=0.02)
+
+
+def test_theta_q_default_zero_is_not_given():
+    """h9 flap passes its default "0": accepted with --model (the blade's own coupling is used), as is None."""
+    cfg = config.load("blade_articulated")
+    a = from_arguments("0.1", model=cfg, speed_hz=6.0, theta_q="0").records[0]
+    b = from_arguments("0.1", model=cfg, speed_hz=6.0).records[0]
+    assert a == b and a["theta_q"] != 0.0
+    assert from_arguments("0.1", "1.15", "5").records[0]["theta_q"] == 0.0
 
 
 def test_cli_model_blade(capsys):

@@ -120,6 +120,32 @@ def _check(name: str, values: Iterable[float], ok: Callable[[float], bool], what
             raise ValueError(f"{name}: {what}, got {v:g}")
 
 
+def mu_limit(n_harmonics: int) -> float:
+    """Largest advance ratio accepted with ``n_harmonics`` harmonics N: 1.6 for N < 6, 2 from N = 6 on.
+
+    Against a converged solution (30 harmonics, 256 azimuth points) for P = 1 ... 1.5, gamma = 5 ... 15,
+    theta_q = 0, the worst derivative of each load is off by (relative to that load's largest):
+    N = 3 (the report's): 21 % at mu = 1 (its last table), 20 % at 1.6 (its last study), 68 % at 1.8,
+    211 % at 2; N = 6: 6 % at 1.8, 20 % at 2, 150 % at 2.5. The bound is no accuracy guarantee: near a
+    resonance (P = 1.15, gamma = 15, theta_q = -2) N = 3 is already 46 % off at mu = 1.4.
+    """
+    return 1.6 if n_harmonics < 6 else 2.0
+
+
+def _check_counts(n_modes: int, n_harmonics: int, n_points: int) -> None:
+    if not 1 <= n_modes <= 5:
+        raise ValueError(f"modes: must be 1..5, got {n_modes}")
+    if not 1 <= n_harmonics < n_points // 2:
+        raise ValueError(f"harmonics: must be 1..{n_points // 2 - 1}, got {n_harmonics}")
+
+
+def _check_mu(mu: Iterable[float], n_harmonics: int) -> None:
+    top = mu_limit(n_harmonics)
+    more = "" if top >= 2.0 else "; 6 or more harmonics allow 2"
+    _check("mu", mu, lambda v: 0 <= v <= top + 1e-9,
+           f"must lie in 0 ... {top:g} (N = {n_harmonics} harmonics do not converge beyond{more})")
+
+
 def derivatives(P: Sequence[float], gamma: Sequence[float], mu: Sequence[float],
                 theta_q: Sequence[float] = (0.0,), *, n_modes: int = 2, n_harmonics: int = 3, n_points: int = 32,
                 aero: Aerodynamics | None = None, n_elements: int = 32,
@@ -127,24 +153,27 @@ def derivatives(P: Sequence[float], gamma: Sequence[float], mu: Sequence[float],
     """Appendix C derivatives of the uniform cantilever blade for every combination of the inputs.
 
     ``P``: first rotating flap frequency per rev (>= 1; ``inf`` = no flapping); ``gamma``: Lock number;
-    ``mu``: advance ratio; ``theta_q``: pitch-flap coupling of mode 1 (theta_q2 = 0.16 theta_q1; may be
-    -inf). Blade modes come from h9's FE beam (:func:`h9.flap.blade_modes.uniform_cantilever`).
-    ``coefficient_harmonics``: see :func:`h9.flap.balance.solve` (default: the report's [Pi]).
+    ``mu``: advance ratio, 0 ... :func:`mu_limit` (1.6 for N < 6 harmonics, else 2); ``theta_q``: pitch-flap
+    coupling of mode 1 (theta_q2 = 0.16 theta_q1; may be -inf). Blade modes come from h9's FE beam
+    (:func:`h9.flap.blade_modes.uniform_cantilever`). ``coefficient_harmonics``: see
+    :func:`h9.flap.balance.solve` (default: the report's [Pi]). ValueError messages start with the input's name.
     """
     from h9.flap.blade_modes import uniform_cantilever
 
+    _check_counts(n_modes, n_harmonics, n_points)
     _check("P", P, lambda v: v >= 1.0, "must be >= 1 (or inf)")
     _check("gamma", gamma, lambda v: 0 < v < math.inf, "must be positive and finite")
-    _check("mu", mu, lambda v: 0 <= v < math.inf, "must be >= 0 and finite")
+    _check_mu(mu, n_harmonics)
     _check("theta_q", theta_q, lambda v: v < math.inf, "must be finite or -inf")
-    if not 1 <= n_modes <= 5:
-        raise ValueError(f"modes: must be 1..5, got {n_modes}")
-    if not 1 <= n_harmonics < n_points // 2:
-        raise ValueError(f"harmonics: must be 1..{n_points // 2 - 1}, got {n_harmonics}")
+    blades: dict[float, FlapModes | None] = {}
+    for p in P:
+        try:
+            blades[p] = None if math.isinf(p) else uniform_cantilever(float(p), n_modes, n_elements)
+        except ValueError as err:  # P just above 1: the clamped FE beam cannot be that soft
+            raise ValueError(f"P: {str(err).split(': ', 1)[-1]}, got {p:g}") from None
     records, responses = [], []
     for p, g, q, m in itertools.product(P, gamma, theta_q, mu):
-        modes = None if math.isinf(p) else uniform_cantilever(float(p), n_modes, n_elements)
-        resp = solve(modes, g, m, q, n_harmonics=n_harmonics, n_points=n_points, aero=aero,
+        resp = solve(blades[p], g, m, q, n_harmonics=n_harmonics, n_points=n_points, aero=aero,
                      coefficient_harmonics=coefficient_harmonics)
         records.append(_record(p, g, m, q, resp))
         responses.append(resp)
@@ -168,12 +197,23 @@ def blade_derivatives(cfg: ModelConfig, speed_hz: float, mu: Sequence[float], *,
 
     ``gamma`` defaults to :func:`lock_number` (sea-level air, a = 5.73). The record's ``P`` is the
     blade's first flap frequency per rev, ``theta_q`` its built-in coupling of mode 1 (delta3, torsion).
+    ``mu`` as in :func:`derivatives`. ValueError messages start with the input's name.
     """
     from h9.flap.blade_modes import configured_blade
 
-    modes = configured_blade(cfg, speed_hz, n_modes)
+    if cfg.blade is None:
+        raise ValueError(f"cfg: {cfg.source or cfg.name} has no [blade] section (a {cfg.kind} model)")
+    if not 0 < speed_hz < math.inf:
+        raise ValueError(f"speed_hz: must be positive and finite, got {speed_hz}")
+    _check_counts(n_modes, n_harmonics, n_points)
+    if gamma is not None:
+        _check("gamma", [gamma], lambda v: 0 < v < math.inf, "must be positive and finite")
+    _check_mu(mu, n_harmonics)
+    try:
+        modes = configured_blade(cfg, speed_hz, n_modes)
+    except ValueError as err:  # the blade has fewer flap modes than asked for
+        raise ValueError(f"modes: {err}") from None
     g = lock_number(cfg) if gamma is None else gamma
-    _check("mu", mu, lambda v: 0 <= v < math.inf, "must be >= 0 and finite")
     p, q = float(modes.frequencies[0]), float(modes.pitch_coupling[0])
     responses = [solve(modes, g, m, 0.0, n_harmonics=n_harmonics, n_points=n_points, aero=aero) for m in mu]
     records = [_record(p, g, m, q, r) for m, r in zip(mu, responses)]
@@ -211,25 +251,54 @@ def reproduce_all(grids: Sequence[Grid], **options: object) -> list[np.ndarray]:
     return out
 
 
-def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, theta_q: str = "0", *,
+_ARGUMENTS = {"P": "--P", "gamma": "--gamma", "mu": "--mu", "theta_q": "--theta-q", "modes": "--modes",
+              "harmonics": "--harmonics", "speed_hz": "--speed", "cfg": "--model"}
+"""API input names -> ``h9 flap`` arguments, for the messages of :func:`from_arguments`."""
+
+
+def _as_argument(err: ValueError) -> ValueError:
+    """``theta_q: ...`` from the API as ``--theta-q: ...``; other messages unchanged."""
+    name, sep, rest = str(err).partition(": ")
+    return ValueError(f"{_ARGUMENTS[name]}: {rest}") if sep and name in _ARGUMENTS else err
+
+
+def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, theta_q: str | None = None, *,
                    model: ModelConfig | None = None, speed_hz: float | None = None, n_modes: int = 2,
                    n_harmonics: int = 3, alpha_c: str = "report") -> FlapResults:
-    """``h9 flap`` in one call: LIST strings in, results out; ValueError messages name the argument.
+    """``h9 flap`` in one call: LIST strings in, results out; ValueError messages start with the argument
+    (``--mu: ...``).
 
-    Without ``model``: the report's uniform cantilever over every (P, gamma, theta_q, mu). With a
-    model (a configuration with a [blade]): that blade's own modes at ``speed_hz`` over mu; gamma
-    (one value) defaults to its :func:`lock_number`; P and theta_q are the blade's own.
+    Without ``model``: the report's uniform cantilever over every (P, gamma, theta_q, mu); theta_q defaults
+    to 0. With a model (a configuration with a [blade]): that blade's own modes at ``speed_hz`` over mu;
+    gamma (one value) defaults to its :func:`lock_number`; P and theta_q are the blade's own, so giving
+    them is an error (``theta_q = "0"``, h9 flap's default, counts as not given). mu: see :func:`mu_limit`.
     """
+    if alpha_c not in ("report", "uniform"):
+        raise ValueError(f"--alpha-c: must be report or uniform, got {alpha_c!r}")
     aero = Aerodynamics(alpha_c=alpha_c)  # type: ignore[arg-type]
     mus = parse_list(mu, "--mu")
+    if not 1 <= n_modes <= 5:
+        raise ValueError(f"--modes: must be 1..5, got {n_modes}")
     if model is None:
+        if speed_hz is not None:
+            raise ValueError("--speed: only with --model (the report's dimensionless blade has no rotor speed)")
         if P is None or gamma is None:
             raise ValueError(f"--{'P' if P is None else 'gamma'}: required (or give --model)")
-        return derivatives(parse_list(P, "--P"), parse_list(gamma, "--gamma"), mus, parse_list(theta_q, "--theta-q"),
-                           n_modes=n_modes, n_harmonics=n_harmonics, aero=aero)
+        ps, gammas = parse_list(P, "--P"), parse_list(gamma, "--gamma")
+        qs = parse_list(theta_q, "--theta-q") if theta_q is not None else [0.0]
+        try:
+            return derivatives(ps, gammas, mus, qs, n_modes=n_modes, n_harmonics=n_harmonics, aero=aero)
+        except ValueError as err:
+            raise _as_argument(err) from None
+    if model.blade is None:
+        raise ValueError(f"--model: {model.source or model.name} has no [blade] section (h9 flap needs an "
+                         f"elastic blade; this is a {model.kind} model)")
     if P is not None:
         raise ValueError("--P: not with --model (the blade's modes set P)")
-    if speed_hz is None or not speed_hz > 0:
+    if theta_q not in (None, "0"):
+        raise ValueError("--theta-q: not with --model (the blade's own coupling, from delta3 and its torsion, "
+                         "is used)")
+    if speed_hz is None or not 0 < speed_hz < math.inf:
         raise ValueError(f"--speed: a positive rotor speed in Hz is needed with --model, got {speed_hz}")
     g = None
     if gamma is not None:
@@ -237,5 +306,9 @@ def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, thet
         if len(values) != 1 or not 0 < values[0] < math.inf:
             raise ValueError(f"--gamma: one positive Lock number with --model, got {gamma!r}")
         g = values[0]
-    res, _ = blade_derivatives(model, speed_hz, mus, gamma=g, n_modes=n_modes, n_harmonics=n_harmonics, aero=aero)
+    try:
+        res, _ = blade_derivatives(model, speed_hz, mus, gamma=g, n_modes=n_modes, n_harmonics=n_harmonics,
+                                   aero=aero)
+    except ValueError as err:
+        raise _as_argument(err) from None
     return res
