@@ -369,7 +369,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--P", help="flap frequencies per rev: LIST (a,b,c or START:STOP:STEP), inf allowed")
     p.add_argument("--gamma", help="Lock numbers: LIST (with --model: one value, default from the blade)")
     p.add_argument("--mu", required=True, help="advance ratios: LIST")
-    p.add_argument("--theta-q", dest="theta_q", default="0", help="pitch-flap coupling of mode 1: LIST (-inf allowed)")
+    p.add_argument("--theta-q", dest="theta_q", default=None,
+                   help="pitch-flap coupling of mode 1: LIST (-inf allowed; default 0; not with --model)")
     p.add_argument("--modes", type=int, default=2, help="elastic flap modes J (default 2)")
     p.add_argument("--harmonics", type=int, default=3, help="harmonics N (default 3)")
     p.add_argument("--alpha-c", dest="alpha_c", choices=("report", "uniform"), default="report",

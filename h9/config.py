@@ -560,6 +560,10 @@ def parse_value(raw: str, key: str = "--set") -> Any:
         raise ConfigError(f"value {raw!r} is not valid TOML", key=key) from None
 
 
+MAX_LIST = 100_000
+"""Most values a LIST argument may expand to (0:8:0.1 is 81 speeds; a typo like STEP 1e-9 would be 10^9)."""
+
+
 def parse_number_list(text: str, key: str) -> list[float]:
     """``"a,b,c"`` or ``"START:STOP:STEP"`` (STOP included, STEP > 0, finite ends) -> floats.
 
@@ -572,11 +576,15 @@ def parse_number_list(text: str, key: str) -> list[float]:
             if not all(math.isfinite(v) for v in (start, stop, step)) or step <= 0 or stop < start:
                 raise ValueError
             n = int(math.floor((stop - start) / step + 1e-9))
-            return [round(start + k * step, 12) for k in range(n + 1)]
-        values = [float(p) for p in text.split(",")]
+        else:
+            values = [float(p) for p in text.split(",")]
     except ValueError:
         raise ConfigError(f"expected a comma list or START:STOP:STEP (STEP > 0, STOP >= START), got {text!r}",
                           key=key) from None
+    if ":" in text:
+        if n >= MAX_LIST:
+            raise ConfigError(f"{text!r} gives {n + 1:,} values; at most {MAX_LIST:,} (use a larger STEP)", key=key)
+        return [round(start + k * step, 12) for k in range(n + 1)]
     if any(math.isnan(v) for v in values):
         raise ConfigError(f"expected numbers, got {text!r}", key=key)
     return values

@@ -220,3 +220,12 @@ def test_cli_too_few_elements_or_too_many_blades_exits_2(capsys):
     assert main(["modes", "h9", "--set", "rotor.n_blades=1000"]) == 2  # was a 280 GiB allocation
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "rotor.n_blades: must be at most 12" in err and "h9.toml" in err
+
+
+def test_a_list_argument_expanding_to_too_many_values_is_refused_at_once():
+    """--speeds 0:1:1e-9 would have built 10^9 speeds (the CLI hung); one line naming the key instead."""
+    with pytest.raises(config.ConfigError, match=r"--speeds: '0:1:1e-9' gives 1,000,000,00\d values; at most 100,000"):
+        config.parse_number_list("0:1:1e-9", "--speeds")
+    assert len(config.parse_number_list(f"1:{config.MAX_LIST}:1", "--speeds")) == config.MAX_LIST
+    with pytest.raises(config.ConfigError, match="at most"):
+        config.parse_number_list(f"0:{config.MAX_LIST}:1", "--speeds")

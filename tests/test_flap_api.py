@@ -140,12 +140,12 @@ def test_mu_limit_is_where_three_harmonics_stop_converging():
     assert ct(2.0, 6) == pytest.approx(ct(2.0, 15), rel=0.02)
 
 
-def test_theta_q_default_zero_is_not_given():
-    """h9 flap passes its default "0": accepted with --model (the blade's own coupling is used), as is None."""
+def test_theta_q_is_the_blades_own_with_a_model():
+    """With --model the blade's coupling is used and any --theta-q (0 too) is refused; without, 0 is the default."""
     cfg = config.load("blade_articulated")
-    a = from_arguments("0.1", model=cfg, speed_hz=6.0, theta_q="0").records[0]
-    b = from_arguments("0.1", model=cfg, speed_hz=6.0).records[0]
-    assert a == b and a["theta_q"] != 0.0
+    assert from_arguments("0.1", model=cfg, speed_hz=6.0).records[0]["theta_q"] != 0.0
+    with pytest.raises(ValueError, match="^--theta-q: not with --model"):
+        from_arguments("0.1", model=cfg, speed_hz=6.0, theta_q="0")
     assert from_arguments("0.1", "1.15", "5").records[0]["theta_q"] == 0.0
 
 

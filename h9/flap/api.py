@@ -271,7 +271,7 @@ def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, thet
     Without ``model``: the report's uniform cantilever over every (P, gamma, theta_q, mu); theta_q defaults
     to 0. With a model (a configuration with a [blade]): that blade's own modes at ``speed_hz`` over mu;
     gamma (one value) defaults to its :func:`lock_number`; P and theta_q are the blade's own, so giving
-    them is an error (``theta_q = "0"``, h9 flap's default, counts as not given). mu: see :func:`mu_limit`.
+    them is an error. mu: see :func:`mu_limit`.
     """
     if alpha_c not in ("report", "uniform"):
         raise ValueError(f"--alpha-c: must be report or uniform, got {alpha_c!r}")
@@ -295,7 +295,7 @@ def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, thet
                          f"elastic blade; this is a {model.kind} model)")
     if P is not None:
         raise ValueError("--P: not with --model (the blade's modes set P)")
-    if theta_q not in (None, "0"):
+    if theta_q is not None:
         raise ValueError("--theta-q: not with --model (the blade's own coupling, from delta3 and its torsion, "
                          "is used)")
     if speed_hz is None or not 0 < speed_hz < math.inf:
