@@ -54,7 +54,7 @@ grow with the square of the count (``rotor.n_blades = 1000`` asked for 280 GiB).
 
 MAX_TAIL_BLADES = 20
 """Upper bound on ``tail_rotor.n_blades`` (shrouded fans have up to 13). The count is not modelled (the tail
-rotor is an axisymmetric spinning body); the bound only keeps absurd values out."""
+rotor is an axisymmetric spinning body, which needs at least 3 blades); the bound only keeps absurd values out."""
 
 MAX_ROTOR_PIECES = 1000
 """Upper bound on ``n_blades * n_elements`` and ``n_blades * n_segments``. The matrices are dense: one blade
@@ -269,9 +269,9 @@ class TailRotorConfig:
     spin_sign: float = _any(1.0, doc="+1: spin vector along +y, -1: along -y")
 
     def validate(self, file: str | None) -> None:
-        if self.n_blades > MAX_TAIL_BLADES:
-            raise ConfigError(f"must be at most {MAX_TAIL_BLADES}, got {self.n_blades}", file=file,
-                              key="tail_rotor.n_blades")
+        if not 3 <= self.n_blades <= MAX_TAIL_BLADES:  # fewer than 3 blades: not an axisymmetric spinning body
+            raise ConfigError(f"must be 3 ... {MAX_TAIL_BLADES} (the tail rotor is modelled as an axisymmetric "
+                              f"spinning body), got {self.n_blades}", file=file, key="tail_rotor.n_blades")
         if self.spin_sign not in (1.0, -1.0):
             raise ConfigError(f"must be 1 or -1, got {self.spin_sign:g}", file=file, key="tail_rotor.spin_sign")
 

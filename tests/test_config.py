@@ -194,7 +194,8 @@ def test_n_elements_at_least_one_per_piece(tmp_path, drop, overrides, pieces):
 @pytest.mark.parametrize("model,overrides,key,fragment", [
     ("h9", {"rotor.n_blades": 1000}, "rotor.n_blades", "must be at most 12 (real main rotors"),
     ("ground_resonance", {"rotor.n_blades": 13}, "rotor.n_blades", "must be at most 12"),
-    ("h9", {"tail_rotor.n_blades": 21}, "tail_rotor.n_blades", "must be at most 20"),
+    ("h9", {"tail_rotor.n_blades": 21}, "tail_rotor.n_blades", "must be 3 ... 20"),
+    ("h9", {"tail_rotor.n_blades": 2}, "tail_rotor.n_blades", "axisymmetric"),
     ("blade_articulated", {"blade.n_elements": 1001}, "blade.n_elements", "at most 1000 with rotor.n_blades = 1"),
     ("h9", {"blade.n_elements": 201}, "blade.n_elements", "at most 200 with rotor.n_blades = 5"),
     ("h9", {"rotor.n_blades": 12, "blade.n_segments": 84}, "blade.n_segments", "at most 83 with rotor.n_blades = 12"),

@@ -100,7 +100,8 @@ def _stiffness_factor(flap_frequency: float, n_elements: int) -> float:
         a = 0.0
     elif p2 < base:
         raise ValueError(f"P = {flap_frequency:g}: a clamped blade of {n_elements} elements has P >= "
-                         f"{math.sqrt(base):.6f} (P = 1 is the string limit; use more elements in between)")
+                         f"{math.sqrt(base):.6f} (P = 1 exactly is the string limit; P in between needs a finer "
+                         "beam: n_elements of h9.flap.derivatives)")
     else:
         hi = 1e-3
         while nu2(hi) < p2:
