@@ -55,6 +55,25 @@ def timing() -> dict[str, float]:
 ModesOf = Callable[[float], FlapModes]
 
 
+def _consistency() -> str:
+    """The theta_q = 0 rows of Tables 15/18 (P = 1.15) against Tables 3/6 interpolated between P = 1.12 and 1.16,
+    for the report and for h9 (mu = 0.1 ... 0.5): the largest differences, as a sentence."""
+    parts = []
+    for p_number, q_number in ((3, 15), (6, 18)):
+        pt, qt = tables.table(p_number), tables.table(q_number)
+        i12, i16, q0 = list(pt.rows).index(1.12), list(pt.rows).index(1.16), list(qt.rows).index(0.0)
+        cols = [k for k, mu in enumerate(pt.mu) if 0 < mu <= 0.5]
+        h9 = {p: [solve(blade_modes.uniform_cantilever(p), 5.0, float(pt.mu[k])).derivatives()[pt.quantity]
+                  for k in cols] for p in (1.12, 1.15, 1.16)}
+        w = (1.15 - 1.12) / (1.16 - 1.12)
+        report = max(abs((1 - w) * pt.values[i12, k] + w * pt.values[i16, k] - qt.values[q0, k]) for k in cols)
+        own = max(abs((1 - w) * a + w * b - c) for a, b, c in zip(h9[1.12], h9[1.16], h9[1.15]))
+        parts.append(f"Table {p_number} interpolated linearly between P = 1.12 and 1.16 gives Table {q_number}'s "
+                     f"theta_q = 0 row (P = 1.15, mu = 0.1 ... 0.5) within {report:.5f}; the same interpolation "
+                     f"of h9's values misses h9 at P = 1.15 by up to {own:.5f} (the interpolation error itself)")
+    return "; ".join(parts) + "."
+
+
 def _misses(numbers: list[int], modes_of: ModesOf, rows: tuple[float, float] = (-np.inf, np.inf),
             **options: object) -> tuple[int, float]:
     """Cells with mu <= 0.5 (finite rows inside ``rows``) outside 1 % / 0.0005: (count, worst diff / tol).
@@ -286,7 +305,9 @@ def diagnostics() -> list[str]:
             "others; J = 3 helps a little; a second frequency 0.2 lower removes some but adds misses in the "
             "other theta_q tables and in the P tables (see (c)). No single physical reading fixes them without "
             "breaking others. The likely cause is the same as in (c): the report's approximate mode shapes at "
-            "a low effective flap frequency.", ""]
+            "a low effective flap frequency.",
+            "* **The report agrees with itself.** " + _consistency() + " So the theta_q = 0 offset of Tables "
+            "15 and 18 is the P-table difference at P = 1.15, not a pitch-flap coupling effect.", ""]
     # (d) theta_q = -inf
     out += ["### (d) theta_q = -inf rows of the alpha_c tables (23, 24)", "",
             "| theta_q1 | CT_alpha_c at mu = 0.1 ... 0.5 (report reading) | CL_alpha_c | CT_alpha_c, uniform-inflow "
