@@ -28,6 +28,14 @@ def family(name: str) -> str:
     return head.split(".")[-1] if "." in head else "R"
 
 
+def _lone(values: np.ndarray) -> np.ndarray:
+    """Finite values whose neighbours are both missing (NaN) or absent."""
+    ok = np.isfinite(values)
+    before = np.concatenate([[False], ok[:-1]])
+    after = np.concatenate([ok[1:], [False]])
+    return ok & ~before & ~after
+
+
 def draw_fan(ax: plt.Axes, speeds_hz: np.ndarray, values: np.ndarray, names: Sequence[str],
              style: str = "-", marker: str | None = None, lw: float = 1.2,
              families: np.ndarray | None = None) -> None:
@@ -42,9 +50,13 @@ def draw_fan(ax: plt.Axes, speeds_hz: np.ndarray, values: np.ndarray, names: Seq
         for p in range(1, len(row) + 1):
             if p == len(row) or fam[p] != fam[start]:
                 stop = min(p + 1, len(row)) if style else p
+                colour = FAMILY_COLOURS.get(str(fam[start]), "k")
                 ax.plot(speeds_hz[start:stop], row[start:stop], linestyle=style or "none", marker=marker,
-                        ms=3.5, mew=0.8, lw=lw, color=FAMILY_COLOURS.get(str(fam[start]), "k"),
-                        fillstyle="none")
+                        ms=3.5, mew=0.8, lw=lw, color=colour, fillstyle="none")
+                lone = _lone(row[start:stop]) if style and marker is None else None
+                if lone is not None and lone.any():  # a point without neighbours draws no line: mark it
+                    ax.plot(speeds_hz[start:stop][lone], row[start:stop][lone], linestyle="none", marker=".",
+                            ms=4, color=colour)
                 start = p
 
 
@@ -65,7 +77,9 @@ def per_rev_lines(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: in
 
 
 def mark_operating(ax: plt.Axes, operating_hz: float | None) -> None:
-    if operating_hz is not None:
+    """A dashed line at the operating speed (Hz), if it lies inside the axis' speed range."""
+    lo, hi = ax.get_xlim()
+    if operating_hz is not None and lo <= operating_hz <= hi:
         ax.axvline(operating_hz, color="k", lw=0.8, ls="--", zorder=0)
         ax.text(operating_hz, ax.get_ylim()[1], " operating", fontsize=7, va="top", ha="left")
 

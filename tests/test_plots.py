@@ -17,11 +17,27 @@ def test_a_single_speed_fan_draws_without_warnings(tmp_path):
     """One rotor speed: the fan's x range is +-0.5 Hz around it instead of a degenerate (warning) range."""
     import warnings
 
+    from PIL import Image
+
     from h9 import config
     from h9.sweep import campbell, write_pngs
 
     fan = campbell(config.load("blade_clamped"), [2.0], n_modes=6, progress=False)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        paths = write_pngs(fan, tmp_path)
+        paths = write_pngs(fan, tmp_path, operating_hz=1000.0)  # far outside: not marked (stretched the PNG)
     assert paths and all(p.stat().st_size > 0 for p in paths)
+    assert all(Image.open(p).size[0] < 2000 for p in paths)
+
+
+def test_lone_points_are_marked():
+    """A track stretch of one point is drawn as a marker (a one-point line shows nothing)."""
+    import matplotlib.pyplot as plt
+
+    from h9.plots import draw_fan
+
+    fig, ax = plt.subplots()
+    draw_fan(ax, np.array([1.0, 2.0, 3.0]), np.array([[3.0, np.nan, np.nan], [4.0, 5.0, 6.0]]), ["1.F", "1.L"])
+    marked = [ln for ln in ax.get_lines() if ln.get_marker() == "."]
+    assert len(marked) == 1 and list(marked[0].get_xdata()) == [1.0] and list(marked[0].get_ydata()) == [3.0]
+    plt.close(fig)
