@@ -38,14 +38,6 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: {message}")
 
 
-def _overrides(pairs: Sequence[str] | None) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for text in pairs or ():
-        key, value = config.parse_override(text)
-        out[key] = value
-    return out
-
-
 def _add_model_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("model", help=f"model TOML file, or a bundled model name ({', '.join(config.bundled_models())})")
     _add_method_analysis(p)
@@ -118,7 +110,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.frame != "fixed" and args.analysis == "frozen":
         raise UsageError(f"--frame {args.frame}: only with --analysis mbc or floquet (the frozen analysis has "
                          "one frame: blades relative to the hub, fuselage and suspension inertial)")
-    cfg = config.load(args.model, _overrides(args.set))
+    cfg = config.load(args.model, config.parse_overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
     if args.blade_modes is not None:
         from h9.analysis.reduction import reduce
@@ -179,7 +171,7 @@ def _cmd_flap(args: argparse.Namespace) -> int:
 
     if args.set and not args.model:
         raise UsageError("--set: only with --model (the report's uniform blade has no model file)")
-    cfg = config.load(args.model, _overrides(args.set)) if args.model else None
+    cfg = config.load(args.model, config.parse_overrides(args.set)) if args.model else None
     try:
         res = from_arguments(args.mu, args.P, args.gamma, args.theta_q, model=cfg, speed_hz=args.speed,
                              n_modes=args.modes, n_harmonics=args.harmonics, alpha_c=args.alpha_c)
@@ -290,7 +282,7 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.geometry import drawable
 
     out = _out_dir(args.out)
-    cfg = config.load(args.model, _overrides(args.set))
+    cfg = config.load(args.model, config.parse_overrides(args.set))
     system = linear_system(cfg, args.speed, args.method)
     if not drawable(system):
         raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")

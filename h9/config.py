@@ -15,6 +15,7 @@ import math
 import tomllib
 import types
 import typing
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -481,6 +482,8 @@ def resolve_model(path: str | Path) -> Path:
     bundled = BUNDLED_MODELS / (path.stem + ".toml")
     if path.parent == Path(".") and bundled.is_file():
         return bundled
+    if path.is_dir():
+        raise ConfigError("is a directory, not a model file", file=path)
     hint = _suggest(path.stem, bundled_models())
     raise ConfigError(f"model file not found{hint}; bundled models: {', '.join(bundled_models())}", file=path)
 
@@ -540,14 +543,29 @@ def to_dict(cfg: ModelConfig) -> dict[str, Any]:
     return out
 
 
+def split_override(text: str) -> tuple[str, str]:
+    """``KEY=VALUE`` -> (KEY, VALUE text), both stripped; a ConfigError naming --set otherwise."""
+    key, sep, raw = (s.strip() for s in text.partition("="))
+    if not (sep and key):
+        raise ConfigError(f"expects KEY=VALUE, got {text!r}", key="--set")
+    return key, raw
+
+
 def parse_override(text: str) -> tuple[str, Any]:
     """Parse ``KEY=VALUE`` (VALUE in TOML syntax; a bare word is taken as a string)."""
-    if "=" not in text:
-        raise ConfigError(f"--set expects KEY=VALUE, got {text!r}", key="--set")
-    key, raw = (s.strip() for s in text.split("=", 1))
-    if not key:
-        raise ConfigError(f"--set expects KEY=VALUE, got {text!r}", key="--set")
+    key, raw = split_override(text)
     return key, parse_value(raw, key)
+
+
+def parse_overrides(items: Sequence[str] | None) -> dict[str, Any]:
+    """``--set KEY=VALUE`` arguments -> {key: value}; a key given twice is an error (one value would be lost)."""
+    out: dict[str, Any] = {}
+    for text in items or ():
+        key, value = parse_override(text)
+        if key in out:
+            raise ConfigError(f"given twice ({out[key]!r} and {value!r})", key=f"--set {key}")
+        out[key] = value
+    return out
 
 
 def parse_value(raw: str, key: str = "--set") -> Any:
@@ -557,7 +575,8 @@ def parse_value(raw: str, key: str = "--set") -> Any:
     except tomllib.TOMLDecodeError:
         if raw.replace("_", "").replace("-", "").isalnum() and not raw[:1].isdigit():
             return raw
-        raise ConfigError(f"value {raw!r} is not valid TOML", key=key) from None
+        hint = "; a comma list of cases is for h9 campbell" if "," in raw and key != "--set" else ""
+        raise ConfigError(f"value {raw!r} is not valid TOML{hint}", key=key) from None
 
 
 MAX_LIST = 100_000

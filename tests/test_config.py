@@ -230,3 +230,19 @@ def test_a_list_argument_expanding_to_too_many_values_is_refused_at_once():
     assert len(config.parse_number_list(f"1:{config.MAX_LIST}:1", "--speeds")) == config.MAX_LIST
     with pytest.raises(config.ConfigError, match="at most"):
         config.parse_number_list(f"0:{config.MAX_LIST}:1", "--speeds")
+
+
+def test_repeated_set_keys_and_a_directory_are_errors(tmp_path, capsys):
+    """`--set k=a --set k=b` kept only b; a directory given as the model was "not found"."""
+    from h9.cli import main
+
+    with pytest.raises(config.ConfigError, match="--set rotor.pitch_deg: given twice"):
+        config.parse_overrides(["rotor.pitch_deg=15", "rotor.pitch_deg=20"])
+    assert main(["campbell", "blade_clamped", "--speeds", "1", "--set", "rotor.pitch_deg=15",
+                 "--set", "rotor.pitch_deg=20", "--out", str(tmp_path / "o")]) == 2
+    assert "given twice" in capsys.readouterr().err
+    (tmp_path / "m.toml").mkdir()
+    with pytest.raises(config.ConfigError, match="is a directory"):
+        config.load(tmp_path / "m.toml")
+    with pytest.raises(config.ConfigError, match="^--set: expects KEY=VALUE"):
+        config.parse_override("=3")

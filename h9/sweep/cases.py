@@ -27,7 +27,15 @@ import numpy as np
 
 from h9.analysis import ANALYSES
 from h9.build import METHODS
-from h9.config import BUNDLED_MODELS, ConfigError, _suggest, bundled_models, parse_number_list, parse_value
+from h9.config import (
+    BUNDLED_MODELS,
+    ConfigError,
+    _suggest,
+    bundled_models,
+    parse_number_list,
+    parse_value,
+    split_override,
+)
 from h9.modes import LABEL_RULES
 
 
@@ -94,11 +102,9 @@ def parse_sets(items: list[str]) -> dict[str, list[Any]]:
     """``["rotor.delta3_deg=0,-15", ...]`` -> {key: [values]}."""
     out: dict[str, list[Any]] = {}
     for text in items:
-        if "=" not in text:
-            raise ConfigError(f"--set expects KEY=VALUE[,VALUE...], got {text!r}", key="--set")
-        key, raw = (s.strip() for s in text.split("=", 1))
-        if not key:
-            raise ConfigError(f"--set expects KEY=VALUE[,VALUE...], got {text!r}", key="--set")
+        key, raw = split_override(text)
+        if key in out:
+            raise ConfigError("given twice; give its values as one comma list (KEY=a,b)", key=f"--set {key}")
         out[key] = parse_values(raw, key)
     return out
 
