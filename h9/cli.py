@@ -29,6 +29,10 @@ DEFAULT_MODES_LARGE = 60
 """Modes reported by default for systems of more than 600 DOFs (the helicopter); smaller ones: all."""
 
 
+MAX_FRAMES = 360
+"""Most frames of a mode-shape animation (one per degree of the vibration cycle)."""
+
+
 class UsageError(Exception):
     """Bad command-line input; reported as one line, exit code 2."""
 
@@ -118,6 +122,8 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         if args.blade_modes < 1 or system.n_blades == 0:
             raise UsageError("--blade-modes needs a positive integer and a model with blades")
         system = reduce(system, args.blade_modes)
+    if args.n is not None and args.n > system.n_dof:
+        raise UsageError(f"--n {args.n}: the model has {system.n_dof} DOFs, so at most {system.n_dof} modes")
     n_modes = args.n if args.n is not None else (DEFAULT_MODES_LARGE if system.n_dof > 600 else None)
     modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
     records = modes.with_labels(args.labels).records()
@@ -275,8 +281,10 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.build import linear_system
     from h9.plots import mode_shape_files
 
-    if args.mode < 1 or args.frames < 2:
-        raise UsageError("--mode must be a positive integer and --frames at least 2")
+    if args.mode < 1:
+        raise UsageError(f"--mode must be a positive integer, got {args.mode}")
+    if not 2 <= args.frames <= MAX_FRAMES:
+        raise UsageError(f"--frames must be 2 ... {MAX_FRAMES}, got {args.frames}")
     if args.blade_modes is not None and args.blade_modes < 1:
         raise UsageError(f"--blade-modes must be a positive integer, got {args.blade_modes}")
     from h9.geometry import drawable
@@ -353,7 +361,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
     p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
     p.add_argument("--out", default="mode_shape", help="output directory (default ./mode_shape)")
-    p.add_argument("--frames", type=int, default=24, help="frames of the animation (default 24)")
+    p.add_argument("--frames", type=int, default=24, help=f"frames of the animation (default 24, at most {MAX_FRAMES})")
     _add_blade_modes(p)
     p.set_defaults(func=_cmd_mode_shape)
 

@@ -120,6 +120,9 @@ def test_signed_numbers_do_not_flicker_at_zero():
     (["mode-shape", "ground_resonance", "--mode", "1", "--speed", "3"], "no elastic blades"),
     (["modes", "blade_articulated", "--speed", "6", "--frame", "rotating"], "--frame rotating"),
     (["mode-shape", "ground_resonance", "--mode", "1", "--speed", "3", "--blade-modes", "0"], "--blade-modes"),
+    (["modes", "blade_clamped", "--blade-modes", "10000"], "--blade-modes"),
+    (["modes", "blade_clamped", "--n", "100000"], "--n 100000"),
+    (["mode-shape", "blade_clamped", "--mode", "1", "--frames", "100000"], "--frames"),
     (["campbell", "blade_clamped", "--speeds", "1", "--scheduler", ""], "--scheduler"),
 ])
 def test_inapplicable_requests_are_one_line_exit_2(capsys, argv, word):

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from h9.analysis.errors import NotApplicable
 from h9.linear import FAMILIES, Dofs, LinearSystem
 from h9.modes import solve
 
@@ -49,6 +50,10 @@ def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
     reduced coordinates back to the full ones (x = B y), for shapes comparable across speeds."""
     bi = np.asarray(system.blade_index)
     bd = np.asarray(system.blade_dof)
+    n_blade_dofs = int(np.sum(bi == 0))
+    if not 1 <= n_blade_modes <= n_blade_dofs:
+        raise NotApplicable(f"blade_modes (--blade-modes) must be 1 ... {n_blade_dofs} (a blade's DOFs), "
+                            f"got {n_blade_modes}")
     ref, phi, fam = blade_modes(system, n_blade_modes)
     order_dof = bd[ref]
     fixed = np.flatnonzero(bi < 0)
