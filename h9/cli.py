@@ -25,6 +25,9 @@ from h9.analysis.errors import NotApplicable
 from h9.build import METHODS
 from h9.modes import LABEL_RULES
 
+DEFAULTS = {"method": "fem", "analysis": "frozen", "labels": "paper"}
+"""Defaults of the run options that a study file may also set."""
+
 DEFAULT_MODES_LARGE = 60
 """Modes reported by default for systems of more than 600 DOFs (the helicopter); smaller ones: all."""
 
@@ -50,8 +53,9 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
 
 
 def _add_method_analysis(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--method", choices=METHODS, default="fem", help="model side: fem (numpy, default) or mbs (Exudyn)")
-    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+    p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
+                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default=DEFAULTS["analysis"],
                    help="frozen (the paper's, default), mbc (multiblade coordinates) or floquet")
 
 
@@ -87,14 +91,25 @@ def _positive_hz(text: str) -> float:
     return value
 
 
+def _positive_int(text: str) -> int:
+    """argparse type of a count: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
 def _add_label_rule(p: argparse.ArgumentParser, what: str) -> None:
-    p.add_argument("--labels", choices=LABEL_RULES, default="paper",
+    p.add_argument("--labels", choices=LABEL_RULES, default=DEFAULTS["labels"],
                    help=f"{what}: the paper's (largest energy share, default) or conserved (family counts of "
                         "a veering pair kept, as mode tracking names tracks)")
 
 
 def _add_blade_modes(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--blade-modes", dest="blade_modes", type=int, default=None, metavar="R",
+    p.add_argument("--blade-modes", dest="blade_modes", type=_positive_int, default=None, metavar="R",
                    help="reduce every blade to its R lowest hub-fixed complex modes first (makes --analysis "
                         "floquet practical on the H9: R = 4 to 10)")
 
@@ -119,8 +134,6 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.blade_modes is not None:
         from h9.analysis.reduction import reduce
 
-        if args.blade_modes < 1 or system.n_blades == 0:
-            raise UsageError("--blade-modes needs a positive integer and a model with blades")
         system = reduce(system, args.blade_modes)
     if args.n is not None and args.n > system.n_dof:
         raise UsageError(f"--n {args.n}: the model has {system.n_dof} DOFs, so at most {system.n_dof} modes")
@@ -222,8 +235,6 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
             cfg.replace(**case.overrides)
     n_modes = args.n or opts.pop("n_modes", None) or (60 if cfg.kind == "helicopter" else 30)
     opts.pop("n_modes", None)
-    if args.blade_modes is not None and args.blade_modes < 1:
-        raise UsageError(f"--blade-modes must be a positive integer, got {args.blade_modes}")
     out = _out_dir(args.out)
     scheduler = _scheduler(args.scheduler) if args.scheduler is not None else None
     try:
@@ -254,10 +265,9 @@ def _study_options(args: argparse.Namespace, study: Any) -> dict[str, Any]:
     for flag, given in (("--speeds", args.speeds), ("--set", args.set)):
         if given:
             raise UsageError(f"{flag}: not with a study file ({args.model} sets speeds and cases)")
-    opts = {"method": args.method, "analysis": args.analysis, "labels": args.labels}
-    defaults = {"method": "fem", "analysis": "frozen", "labels": "paper"}
+    opts = {key: getattr(args, key) for key in DEFAULTS}
     for key, value in study.options.items():
-        if key in opts and opts[key] not in (defaults[key], value):
+        if key in opts and opts[key] not in (DEFAULTS[key], value):
             raise UsageError(f"--{key} {opts[key]}: the study file {args.model} sets {key} = {value!r}")
         if key == "n_modes" and args.n is not None and args.n != value:
             raise UsageError(f"--n {args.n}: the study file {args.model} sets n_modes = {value}")
@@ -285,8 +295,6 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
         raise UsageError(f"--mode must be a positive integer, got {args.mode}")
     if not 2 <= args.frames <= MAX_FRAMES:
         raise UsageError(f"--frames must be 2 ... {MAX_FRAMES}, got {args.frames}")
-    if args.blade_modes is not None and args.blade_modes < 1:
-        raise UsageError(f"--blade-modes must be a positive integer, got {args.blade_modes}")
     from h9.geometry import drawable
 
     out = _out_dir(args.out)

@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import Literal
 
 from h9.analysis import floquet, frozen, mbc, reduction
-from h9.analysis.errors import NotApplicable
 from h9.linear import LinearSystem
 from h9.modes import Modes
 
@@ -35,8 +34,6 @@ def analyse(system: LinearSystem, analysis: Analysis = "frozen", n_modes: int | 
     (:func:`h9.analysis.reduction.reduce`); the shapes are returned in ``system``'s own coordinates.
     """
     if blade_modes is not None:
-        if system.n_blades == 0:
-            raise NotApplicable("blade_modes (--blade-modes) needs a model with blades")
         reduced = reduction.reduce(system, blade_modes)
         modes = analyse(reduced, analysis, n_modes, frame)
         return Modes(modes.eigenvalues, reduced.meta["reduction_basis"] @ modes.shapes, modes.family_energy,

@@ -51,6 +51,8 @@ def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
     bi = np.asarray(system.blade_index)
     bd = np.asarray(system.blade_dof)
     n_blade_dofs = int(np.sum(bi == 0))
+    if system.n_blades == 0:
+        raise NotApplicable("blade_modes (--blade-modes) needs a model with blades")
     if not 1 <= n_blade_modes <= n_blade_dofs:
         raise NotApplicable(f"blade_modes (--blade-modes) must be 1 ... {n_blade_dofs} (a blade's DOFs), "
                             f"got {n_blade_modes}")
