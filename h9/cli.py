@@ -194,9 +194,8 @@ def _cmd_flap(args: argparse.Namespace) -> int:
     try:
         res = from_arguments(args.mu, args.P, args.gamma, args.theta_q, model=cfg, speed_hz=args.speed,
                              n_modes=args.modes, n_harmonics=args.harmonics, alpha_c=args.alpha_c)
-    except ValueError as err:  # messages start with the argument's name (API spelling: theta_q)
-        msg = str(err)
-        raise UsageError(msg if msg.startswith("--") else "--" + msg.replace("theta_q", "theta-q", 1)) from None
+    except ValueError as err:  # from_arguments' messages start with the argument ("--mu: ...")
+        raise UsageError(str(err)) from None
     if args.out is None:
         print(res.to_json() if args.format == "json" else res.to_csv(), end="\n" if args.format == "json" else "")
         return 0
