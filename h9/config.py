@@ -53,6 +53,10 @@ MAX_BLADES = 12
 """Upper bound on ``rotor.n_blades``. Real main rotors have at most 8 blades (Mi-26); the models' matrices
 grow with the square of the count (``rotor.n_blades = 1000`` asked for 280 GiB)."""
 
+MIN_PIECE = 1e-3
+"""Shortest piece between root, hinges, bearing, stiff-root end and tip, as a fraction of the blade length
+(hinges 1e-7 m apart were accepted and gave ill-conditioned elements)."""
+
 MAX_TAIL_BLADES = 20
 """Upper bound on ``tail_rotor.n_blades`` (shrouded fans have up to 13). The count is not modelled (the tail
 rotor is an axisymmetric spinning body, which needs at least 3 blades); the bound only keeps absurd values out."""
@@ -165,7 +169,14 @@ class BladeConfig:
                 file=file,
                 key="blade.root_stiff_end_m",
             )
-        pieces = len(self.breakpoints_m) - 1
+        pts = self.breakpoints_m
+        gaps = [b - a for a, b in zip(pts, pts[1:])]
+        if min(gaps) < MIN_PIECE * self.length_m:
+            k = gaps.index(min(gaps))
+            raise ConfigError(f"the piece between {pts[k]:g} m and {pts[k + 1]:g} m (root, hinges, bearing, stiff-root "
+                              f"end, tip) is shorter than {MIN_PIECE:g} of the blade length: ill-conditioned "
+                              "elements", file=file, key="blade")
+        pieces = len(pts) - 1
         if self.n_elements < pieces:
             raise ConfigError(
                 f"must be at least {pieces} (one FE element or more on each piece between root, hinges, "
@@ -176,11 +187,9 @@ class BladeConfig:
 
     @property
     def breakpoints_m(self) -> list[float]:
-        """Radii where the FE mesh must have a node: root, hinges, bearing, stiff-root end (if > 0), tip.
-
-        The same rule as :func:`h9.structure.sections.breakpoints`; every piece between two of them
-        gets at least one element (:func:`h9.structure.blade.mesh`).
-        """
+        """Radii (m) where the properties or the kinematics change and the FE mesh has a node: root,
+        hinges, bearing, stiff-root end (if > 0), tip. Every piece between two of them gets at least one
+        element (:func:`h9.structure.blade.mesh`)."""
         pts = {0.0, self.length_m}
         pts.update(x for x in (self.flap_hinge_m, self.lag_hinge_m, self.pitch_bearing_m) if x is not None)
         if self.root_stiff_end_m > 0:

@@ -180,15 +180,15 @@ def test_parse_number_list():
 def test_n_elements_at_least_one_per_piece(tmp_path, drop, overrides, pieces):
     """The FE mesh puts a node on every hinge, the bearing and the stiff-root end: one element per piece."""
     from h9.structure.blade import blade_matrices
-    from h9.structure.sections import breakpoints
 
     text = "\n".join(line for line in GOOD_BLADE.splitlines() if line.split(" ")[0] not in drop)
     if pieces > 1:
         expect_error(tmp_path, text, "blade.n_elements", f"must be at least {pieces} (one FE element",
                      {**overrides, "blade.n_elements": pieces - 1})
     cfg = config.load(write(tmp_path, text), {**overrides, "blade.n_elements": pieces})
-    assert cfg.blade.breakpoints_m == breakpoints(cfg.blade)
-    assert len(blade_matrices(cfg.blade, 0.0, 0.0).node_x) == pieces + 1  # the smallest mesh assembles
+    assert len(cfg.blade.breakpoints_m) == pieces + 1
+    node_x = blade_matrices(cfg.blade, 0.0, 0.0).node_x
+    assert len(node_x) == pieces + 1 and list(node_x) == pytest.approx(cfg.blade.breakpoints_m)  # smallest mesh
 
 
 @pytest.mark.parametrize("model,overrides,key,fragment", [
@@ -246,3 +246,9 @@ def test_repeated_set_keys_and_a_directory_are_errors(tmp_path, capsys):
         config.load(tmp_path / "m.toml")
     with pytest.raises(config.ConfigError, match="^--set: expects KEY=VALUE"):
         config.parse_override("=3")
+
+
+def test_near_coincident_hinges_are_refused():
+    with pytest.raises(config.ConfigError, match="shorter than 0.001 of the blade length"):
+        config.load("blade_articulated", {"blade.lag_hinge_m": 0.2500001})
+    assert config.load("blade_articulated", {"blade.lag_hinge_m": 0.26}).blade.lag_hinge_m == 0.26

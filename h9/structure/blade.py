@@ -20,7 +20,7 @@ import numpy as np
 from h9.config import BladeConfig
 from h9.linear import Dofs
 from h9.structure.beam import NODE_DOFS, element_matrices
-from h9.structure.sections import breakpoints, centrifugal_tension, section_at, translational_only
+from h9.structure.sections import centrifugal_tension, section_at, translational_only
 
 FAMILY_OF = {"u": "S", "v": "L", "w": "F", "rx": "T", "ry": "F", "rz": "L"}
 
@@ -29,7 +29,7 @@ def mesh(blade: BladeConfig, n_elements: int | None = None) -> np.ndarray:
     """Node radii (m): ``n_elements`` elements, spread over the pieces between breakpoints
     (hinges, bearing, stiff-root end) in proportion to their length, each piece at least one."""
     n = blade.n_elements if n_elements is None else n_elements
-    pts = breakpoints(blade)
+    pts = blade.breakpoints_m
     lengths = np.diff(pts)
     if n < len(lengths):
         raise ValueError(f"n_elements = {n} is fewer than the {len(lengths)} pieces between hinges")

@@ -81,17 +81,6 @@ def section_at(blade: BladeConfig, pitch_deg: float, x: float) -> Section:
     )
 
 
-def breakpoints(blade: BladeConfig) -> list[float]:
-    """Radii where the properties or the kinematics change: root, hinges, bearing, stiff-root end, tip."""
-    pts = {0.0, blade.length_m}
-    for x in (blade.flap_hinge_m, blade.lag_hinge_m, blade.pitch_bearing_m):
-        if x is not None:
-            pts.add(x)
-    if blade.root_stiff_end_m > 0:
-        pts.add(blade.root_stiff_end_m)
-    return sorted(pts)
-
-
 def centrifugal_tension(blade: BladeConfig, omega: float, x: float) -> float:
     """N(x) = Omega^2 int_x^L rhoA xi dxi (N) for the uniform mass distribution."""
     return 0.5 * omega**2 * blade.mass_per_length_kg_m * (blade.length_m**2 - x**2)
