@@ -397,7 +397,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``h9`` console script; returns the exit code."""
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # argparse would name the top-level parser ("h9"), not the subcommand
+            raise UsageError(f"h9 {args.command}: unrecognized arguments: {' '.join(extra)}")
         with threadpool_limits(1, user_api="blas"):  # small dense problems; processes parallelise sweeps
             return args.func(args)
     except (UsageError, config.ConfigError) as err:

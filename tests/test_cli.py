@@ -158,3 +158,8 @@ def test_a_bad_override_in_a_study_case_names_the_study_file_and_case(capsys, tm
     code, _, err = run(capsys, "campbell", str(study), "--out", str(tmp_path / "o"))
     assert code == 2 and err.count("\n") == 1
     assert f"{study}: case 'a': rotor.pich_deg: unknown key" in err and "pitch_deg" in err
+
+
+def test_unknown_option_names_the_subcommand(capsys):
+    code, _, err = run(capsys, "compare", "table3", "--bogus")
+    assert code == 2 and err.strip() == "h9: error: h9 compare: unrecognized arguments: --bogus"
