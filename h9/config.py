@@ -53,9 +53,10 @@ MAX_BLADES = 12
 """Upper bound on ``rotor.n_blades``. Real main rotors have at most 8 blades (Mi-26); the models' matrices
 grow with the square of the count (``rotor.n_blades = 1000`` asked for 280 GiB)."""
 
-MIN_PIECE = 1e-3
+MIN_PIECE = 1e-5
 """Shortest piece between root, hinges, bearing, stiff-root end and tip, as a fraction of the blade length
-(hinges 1e-7 m apart were accepted and gave ill-conditioned elements)."""
+(hinges 1e-7 m apart were accepted and gave ill-conditioned elements; the flap module's rotating string
+has its hinge at 1e-4 of the length on purpose)."""
 
 MAX_TAIL_BLADES = 20
 """Upper bound on ``tail_rotor.n_blades`` (shrouded fans have up to 13). The count is not modelled (the tail

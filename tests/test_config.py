@@ -249,6 +249,6 @@ def test_repeated_set_keys_and_a_directory_are_errors(tmp_path, capsys):
 
 
 def test_near_coincident_hinges_are_refused():
-    with pytest.raises(config.ConfigError, match="shorter than 0.001 of the blade length"):
+    with pytest.raises(config.ConfigError, match="shorter than 1e-05 of the blade length"):
         config.load("blade_articulated", {"blade.lag_hinge_m": 0.2500001})
     assert config.load("blade_articulated", {"blade.lag_hinge_m": 0.26}).blade.lag_hinge_m == 0.26
