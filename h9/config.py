@@ -484,13 +484,20 @@ def bundled_models() -> list[str]:
     return sorted(p.stem for p in BUNDLED_MODELS.glob("*.toml"))
 
 
+def bundled_model(name: str | Path) -> Path | None:
+    """The bundled model file of a bare name (``h9``, ``blade_clamped.toml``), or None."""
+    name = Path(name)
+    bundled = BUNDLED_MODELS / (name.stem + ".toml")
+    return bundled if name.parent == Path(".") and bundled.is_file() else None
+
+
 def resolve_model(path: str | Path) -> Path:
     """A model file path, or the name of a bundled model (``h9``, ``blade_clamped`` ...)."""
     path = Path(path)
     if path.is_file():
         return path
-    bundled = BUNDLED_MODELS / (path.stem + ".toml")
-    if path.parent == Path(".") and bundled.is_file():
+    bundled = bundled_model(path)
+    if bundled is not None:
         return bundled
     if path.is_dir():
         raise ConfigError("is a directory, not a model file", file=path)

@@ -277,8 +277,6 @@ def from_arguments(mu: str, P: str | None = None, gamma: str | None = None, thet
         raise ValueError(f"--alpha-c: must be report or uniform, got {alpha_c!r}")
     aero = Aerodynamics(alpha_c=alpha_c)  # type: ignore[arg-type]
     mus = parse_list(mu, "--mu")
-    if not 1 <= n_modes <= 5:
-        raise ValueError(f"--modes: must be 1..5, got {n_modes}")
     if model is None:
         if speed_hz is not None:
             raise ValueError("--speed: only with --model (the report's dimensionless blade has no rotor speed)")

@@ -28,9 +28,9 @@ import numpy as np
 from h9.analysis import ANALYSES
 from h9.build import METHODS
 from h9.config import (
-    BUNDLED_MODELS,
     ConfigError,
     _suggest,
+    bundled_model,
     bundled_models,
     parse_number_list,
     parse_value,
@@ -244,10 +244,10 @@ def _model(value: Any, path: Path) -> Path:
     local = (path.parent / value).resolve()
     if local.is_file():
         return local
+    bundled = bundled_model(value)  # not config.resolve_model: it would try the working directory first
+    if bundled is not None:
+        return bundled
     name = Path(value)
-    # the bundled names config.resolve_model accepts (not resolve_model itself: it tries the working directory)
-    if name.parent == Path(".") and name.stem in bundled_models():
-        return BUNDLED_MODELS / f"{name.stem}.toml"
     raise ConfigError(f"model file {local} not found (relative to the study file), nor a bundled model"
                       f"{_suggest(name.stem, bundled_models())}; bundled models: {', '.join(bundled_models())}",
                       file=path, key="model")
