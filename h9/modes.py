@@ -13,7 +13,6 @@ pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Re
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -23,10 +22,9 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.optimize import linear_sum_assignment
 
+from h9 import canonical
+from h9.canonical import ZERO_RAD_S
 from h9.linear import FAMILIES, LinearSystem
-
-ZERO_RAD_S = 1e-3
-"""Eigenvalues with |lambda| below this (rad/s) are zero (rigid-body) eigenvalues."""
 
 LABEL_RULES = ("paper", "conserved")
 """How modes are labelled: the paper's largest-share rule, or the count-conserving one that mode
@@ -162,100 +160,40 @@ def solve(
             lam, vec = eigen_dense(sys)
     else:
         lam, vec = eigen_dense(sys)
-    lam, vec = _one_per_pair(lam, vec)
+    return from_eigenpairs(sys, lam, vec, n_modes)
+
+
+def from_eigenpairs(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray, n_modes: int | None = None) -> Modes:
+    """Modes from eigenvalues (rad/s) and displacement eigenvectors of ``sys``'s first-order form.
+
+    One per conjugate pair, sorted by frequency, degenerate clusters in their canonical basis
+    (:mod:`h9.canonical`), the lowest ``n_modes`` if given, extended to the end of a degenerate cluster
+    that the cut would split (which members fall below it would be round-off).
+    """
+    lam, vec = _one_per_pair(lam, vec, sys.K)
     order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
-    lam, vec = lam[order], vec[:, order]
-    if n_modes is not None:
-        lam, vec = lam[:n_modes], vec[:, :n_modes]
-    vec = _separate_degenerate(sys, lam, vec)
-    vec = _normalise(vec)
+    lam, vec = canonical.canonical_basis(sys, lam[order], vec[:, order])
+    if n_modes is not None and n_modes < len(lam):
+        cut = next(j for i, j in canonical.degenerate_runs(lam) if j >= n_modes)
+        lam, vec = lam[:cut], vec[:, :cut]
+    vec = canonical.normalise(vec)
     energy = family_energy(sys, vec)
     return Modes(lam, vec, energy, label_modes(lam, energy))
 
 
-def _one_per_pair(lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Keep Im > 0 of complex pairs, every real eigenvalue, and half of the zero cluster."""
-    tol_im = 1e-9 * max(1.0, float(np.max(np.abs(lam))))
-    zero = np.abs(lam) < ZERO_RAD_S
+def _one_per_pair(lam: np.ndarray, vec: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Keep Im > 0 of complex pairs, every real eigenvalue, and the zero modes' displacement space
+    (eigenvalue 0; :func:`h9.canonical.zero_subspace`). Zero modes are those below NULL_RAD_S whose
+    shape is a null vector of the stiffness ``K`` (:func:`h9.canonical.null_columns`)."""
+    tol_im = 1e-9 * max(1.0, float(np.max(np.abs(lam), initial=0.0)))
+    zero = np.zeros(len(lam), dtype=bool)
+    low = np.flatnonzero(np.abs(lam) < canonical.NULL_RAD_S)
+    zero[low] = canonical.null_columns(K, vec[:, low])
     real = (np.abs(lam.imag) <= tol_im) & ~zero
-    upper = (lam.imag > tol_im) & ~zero
-    zidx = np.flatnonzero(zero)
-    zidx = zidx[np.argsort(lam[zidx].imag + 1e-3 * lam[zidx].real)][len(zidx) // 2 :]
-    keep = np.concatenate([np.flatnonzero(upper | real), zidx])
-    lam = lam[keep].copy()
-    lam[np.isin(keep, zidx)] = 0.0
-    lam[np.isin(keep, np.flatnonzero(real))] = lam[np.isin(keep, np.flatnonzero(real))].real
-    return lam, vec[:, keep]
-
-
-def _normalise(vec: np.ndarray) -> np.ndarray:
-    """Scale each column so its largest component is real and of modulus 1."""
-    idx = np.argmax(np.abs(vec), axis=0)
-    peak = vec[idx, np.arange(vec.shape[1])]
-    peak = np.where(np.abs(peak) > 0, peak, 1.0)
-    return vec / peak
-
-
-def _separate_degenerate(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray:
-    """Within clusters of equal eigenvalues pick a basis that does not depend on the solver's round-off.
-
-    A weighted family-energy matrix sum_f w_f V^H M_ff V is diagonalised against V^H M V; when the
-    cluster spans pure-family motions (a flap and a lag hinge mode at zero speed) this recovers them.
-    Where that leaves a sub-cluster undecided (the cos/sin pair of a multiblade mode of identical
-    blades: equal family shares), blade 1's kinetic energy decides it the same way.
-    """
-    if vec.shape[1] < 2:
-        return vec
-    vec = vec.copy()
-    fam = np.asarray(sys.dof_family)
-    weights = [(float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
-    blade1 = np.asarray(sys.blade_index) == 0
-    scale = np.maximum(np.abs(lam), ZERO_RAD_S)
-    for i, j in _runs(len(lam), lambda a, b: abs(lam[b] - lam[a]) <= 1e-7 * scale[a]):
-        if j - i > 1:
-            V, d = _diagonalise(sys.M, vec[:, i:j], weights)
-            if blade1.any():
-                V = _split_ties(sys.M, V, d, [(1.0, blade1)])
-            vec[:, i:j] = V
-    return vec
-
-
-def _runs(n: int, close: Callable[[int, int], bool]) -> Iterator[tuple[int, int]]:
-    """Consecutive index ranges [i, j) of 0 .. n-1 whose members are all ``close(i, member)`` to the first."""
-    i = 0
-    while i < n:
-        j = i + 1
-        while j < n and close(i, j):
-            j += 1
-        yield i, j
-        i = j
-
-
-Weights = list[tuple[float, np.ndarray]]
-"""(weight, DOF mask) pairs of a kinetic-energy form sum_w w x_s^H M_ss x_s."""
-
-
-def _diagonalise(M: np.ndarray, V: np.ndarray, weights: Weights) -> tuple[np.ndarray, np.ndarray]:
-    """Basis of span(V) that diagonalises sum_w w V_s^H M_ss V_s against V^H M V, and its eigenvalues."""
-    G = V.conj().T @ (M @ V)
-    W = np.zeros_like(G)
-    for w, sel in weights:
-        W += w * (V[sel].conj().T @ (M[np.ix_(sel, sel)] @ V[sel]))
-    try:
-        d, C = sla.eigh(0.5 * (W + W.conj().T), 0.5 * (G + G.conj().T))
-    except np.linalg.LinAlgError:
-        return V, np.arange(V.shape[1], dtype=float)
-    return V @ C, d
-
-
-def _split_ties(M: np.ndarray, V: np.ndarray, d: np.ndarray, weights: Weights) -> np.ndarray:
-    """Re-diagonalise, by ``weights``, the groups of columns whose values ``d`` are equal."""
-    V = V.copy()
-    tol = 1e-6 * max(1.0, float(np.max(np.abs(d))))
-    for i, j in _runs(len(d), lambda a, b: d[b] - d[a] <= tol):
-        if j - i > 1:
-            V[:, i:j] = _diagonalise(M, V[:, i:j], weights)[0]
-    return V
+    keep = np.flatnonzero(((lam.imag > tol_im) | real) & ~zero)
+    null = canonical.zero_subspace(vec[:, zero])
+    out = np.concatenate([np.where(real[keep], lam[keep].real, lam[keep]), np.zeros(null.shape[1])])
+    return out.astype(complex), np.hstack([vec[:, keep], null])
 
 
 def family_energy(sys: LinearSystem, vec: np.ndarray) -> np.ndarray:

@@ -5,7 +5,7 @@ import pytest
 from scipy.sparse.linalg import ArpackError
 
 import h9.modes as modes
-from h9 import config
+from h9 import canonical, config
 from h9.structure.assembly import linear_system
 
 
@@ -71,7 +71,7 @@ def test_degenerate_pairs_get_one_basis_whatever_the_solver_returns():
         q, _ = np.linalg.qr(rng.standard_normal((2, 2)) + 1j * rng.standard_normal((2, 2)))
         mixed = solved.shapes.copy()
         mixed[:, i:i + 2] = mixed[:, i:i + 2] @ q
-        again = modes._separate_degenerate(system, lam, mixed)[:, i:i + 2]
+        again = canonical.normalise(canonical.canonical_basis(system, lam, mixed)[1])[:, i:i + 2]
         np.testing.assert_allclose(np.diag(modes.mac(again, solved.shapes[:, i:i + 2])), 1.0, atol=1e-9)
     first, second = modes.solve(system, 40), modes.solve(system, 40)
     np.testing.assert_array_equal(first.shapes, second.shapes)

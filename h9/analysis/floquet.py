@@ -35,7 +35,7 @@ from h9.analysis import mbc
 from h9.analysis.errors import NotApplicable
 from h9.analysis.periodic import PeriodicSystem
 from h9.linear import LinearSystem
-from h9.modes import Modes, _normalise, _one_per_pair, family_energy, label_modes
+from h9.modes import Modes, from_eigenpairs
 
 Frame = Literal["fixed", "rotating"]
 
@@ -263,11 +263,4 @@ def analyse(system: LinearSystem, n_modes: int | None = None, frame: Frame = "fi
     periodic = PeriodicSystem.from_system(system)
     mono = monodromy(periodic, n_steps)
     lam, vec = exponents(system, mono, frame)
-    lam, vec = _one_per_pair(lam, vec)
-    order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
-    lam, vec = lam[order], vec[:, order]
-    if n_modes is not None:
-        lam, vec = lam[:n_modes], vec[:, :n_modes]
-    vec = _normalise(vec)
-    energy = family_energy(system, vec)
-    return Modes(lam, vec, energy, label_modes(lam, energy))
+    return from_eigenpairs(system, lam, vec, n_modes)

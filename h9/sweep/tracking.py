@@ -150,6 +150,7 @@ def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_ol
     old_cid = clusters(old_eigenvalues) if old_eigenvalues is not None else np.arange(ref.shape[1])
     s = similarity(ref, shapes, cid)
     rows, cols = linear_sum_assignment(-s)
+    cols = _within_clusters(ref, shapes, cid, rows, cols)
     keep = s[rows, cols] >= mac_break
     n_ref = ref.shape[1]
     new_of = np.full(n_ref, -1)
@@ -185,6 +186,20 @@ def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_ol
     return Step(new_of, value, confident, ref_next, s, cid)
 
 
+def _within_clusters(ref: np.ndarray, shapes: np.ndarray, cluster_id: np.ndarray, rows: np.ndarray,
+                     cols: np.ndarray) -> np.ndarray:
+    """``cols`` with the references that landed in each cluster re-assigned among its members by their
+    own MAC (Hungarian). The subspace similarity ties every member of a cluster, so the first assignment
+    decides only which references enter it; which member each takes would otherwise follow round-off."""
+    cols = cols.copy()
+    for c in np.unique(cluster_id[cols]):
+        at = np.flatnonzero(cluster_id[cols] == c)
+        if len(at) > 1:
+            r, k = linear_sum_assignment(-mac(ref[:, rows[at]], shapes[:, cols[at]]))
+            cols[at[r]] = cols[at][k]
+    return cols
+
+
 def _nearest_by_far(old: complex, new: complex, new_rivals: np.ndarray, old_rivals: np.ndarray) -> bool:
     """Whether the eigenvalue settles a MAC near-tie: ``new`` is EIGEN_FACTOR times closer to ``old``
     than every rival new mode is, and ``old`` closer to ``new`` than every rival old mode by as much."""
@@ -213,7 +228,9 @@ def handover(chars: list[str], branch: np.ndarray, new_chars: list[str], eigenva
     ``chars[t]`` is track t's character and ``branch[t]`` the new mode its MAC branch reached (-1:
     none). Tracks whose branch now has another character are *displaced*; they are reassigned among
     their branches (Hungarian) so that as many as possible reach a branch of their own character
-    within HANDOVER_RATIO (nearest first), and the others keep their branch.
+    within HANDOVER_RATIO (nearest first: the summed squared log ratio of |lambda| is least, which
+    pairs them in frequency order; summed plain log ratios tie between orders, and round-off decided),
+    and the others keep their branch.
     """
     out = branch.copy()
     moved = [t for t, j in enumerate(branch) if j >= 0 and new_chars[j] != chars[t]]
@@ -223,7 +240,7 @@ def handover(chars: list[str], branch: np.ndarray, new_chars: list[str], eigenva
     size = np.maximum(np.abs(eigenvalues[targets]), 1e-300)
     ratio = np.abs(np.log(size[None, :] / size[:, None]))
     fits = np.array([[new_chars[j] == chars[t] for j in targets] for t in moved]) & (ratio <= np.log(HANDOVER_RATIO))
-    cost = np.where(fits, ratio, np.inf)
+    cost = np.where(fits, ratio**2, np.inf)  # squared: |log| sums tie for every non-crossing pairing
     np.fill_diagonal(cost, 1.0)  # keeping the branch: allowed, worse than any hand-over
     rows, cols = linear_sum_assignment(np.where(np.isfinite(cost), cost, 1e9))
     for r, c in zip(rows, cols):
@@ -280,6 +297,9 @@ def track(eigenvalues: list[np.ndarray], shapes: list[np.ndarray], labels: list[
         if follow == "label":
             new = handover([character(names[t]) for t in tracks], branch,
                            [character(lab) for lab in labels[p]], eigenvalues[p])
+            on = np.flatnonzero(new >= 0)  # hand-overs rank a cluster's members alike: settle them by MAC
+            new = new.copy()
+            new[on] = _within_clusters(ref[:, old_modes], shapes[p], step.cluster, on, new[on])
         came_from = {int(j): k for k, j in enumerate(branch) if j >= 0}  # new mode -> reference on that branch
         nxt = {}
         for k, t in enumerate(tracks):

@@ -1,0 +1,238 @@
+"""Canonical bases of degenerate eigenspaces, so that modes do not depend on round-off.
+
+Where eigenvalues coincide, any basis of their eigenspace is an eigenbasis, and the one an
+eigen-solver returns depends on the CPU, the BLAS and the last bits of the matrices. h9 replaces it
+by one fixed by the physics:
+
+* **Zero cluster** (|lambda| < NULL_RAD_S and K x = 0: free hinges and free bodies at rest). A
+  double zero of the first-order form splits under round-off into +-eps pairs whose displacement
+  parts are nearly parallel; :func:`zero_subspace` keeps the displacement space they span (its dimension is the
+  number of zero modes), whichever half of the pairs the solver returned.
+* **Degenerate clusters** (eigenvalues within CLUSTER_RTOL and a floor, e.g. the cos/sin pairs of a
+  multiblade mode of identical blades, or the zero cluster). :func:`canonical_basis` diagonalises
+  three kinetic-energy forms in turn, each splitting only what the one before left tied: the
+  energy per DOF family (F, L, T, S, R, U with weights 1 ... 6), then the energy per multiblade
+  component of the blade DOFs (collective, cos 1, sin 1, cos 2, ... differential with weights 1, 2,
+  3, ...; fixed-frame multiblade coordinates of an MBC system count by their name), then blade 1's
+  kinetic energy. For a symmetric rotor the result is its multiblade components in that order.
+  The members' eigenvalues are replaced by their mean (they differ by round-off only).
+* **Phase and sign** (:func:`normalise`): each shape is scaled so that its largest component is
+  real and 1; where several components are equally large (to PEAK_RTOL) the first DOF decides.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+
+import numpy as np
+import scipy.linalg as sla
+
+from h9.linear import FAMILIES, LinearSystem
+
+ZERO_RAD_S = 1e-3
+"""Eigenvalues with |lambda| below this (rad/s) have damping ratio 0 (frequency and damping are
+meaningless there)."""
+
+NULL_RAD_S = 0.1
+"""Largest |lambda| (rad/s) of a zero mode. A double zero (a free hinge at rest) splits under a
+relative perturbation delta of M, D, K into +-sqrt(delta) omega_s, omega_s ~ 1e4 rad/s on the H9: 3e-3
+rad/s for delta = 1e-13, and 1e-2 rad/s from the dense eigen-solver's own round-off. Magnitude alone
+cannot tell them from slow physical modes (the exact H9 at 6 Hz has one at 4e-3 rad/s), so a zero
+mode must also be a null vector of K (NULL_RTOL)."""
+
+NULL_RTOL = 1e-8
+"""Componentwise residual max|K x| / max(|K| |x|) below which x is a null vector of K. Split zeros of
+the H9 give 1e-11 ... 3e-10 (also after a 1e-13 perturbation); its slow 4e-3 rad/s mode 2e-5."""
+
+LOW_RAD_S = 1e-2
+"""Round-off floor of low eigenvalues (rad/s): a perturbation of the stiffness moves lambda^2 by an
+amount that hardly depends on lambda (1e-5 rad^2/s^2 on the H9 for delta = 1e-13); LOW_RAD_S^2 /
+|lambda| is added to the clustering tolerance (:func:`degenerate_runs`)."""
+
+CLUSTER_RTOL = 1e-7
+"""Eigenvalues closer than this (relative) are one eigenvalue (plus a floor, :func:`degenerate_runs`)."""
+
+TIE_RTOL = 1e-3
+"""Values of an energy form closer than this (relative to the largest, at least 1) are equal and left
+to the next form. Members related by the rotor's symmetry have exactly equal values; round-off moves
+them by 1e-7 (1e-5 in the zero cluster under a 1e-13 perturbation of M, D, K, whose free-hinge space
+mixes with the free-body modes), while distinct family or component mixes differ by 0.01 and more."""
+
+PEAK_RTOL = 1e-6
+"""Shape components within this (relative) of the largest count as equally large (:func:`normalise`)."""
+
+Weights = list[tuple[float, np.ndarray]]
+"""(weight, n_rows x n_dof projection) pairs of a kinetic-energy form sum_w w |P x|_M^2."""
+
+
+def zero_subspace(vec: np.ndarray) -> np.ndarray:
+    """An orthonormal basis (Euclidean) of the zero modes' displacement space.
+
+    ``vec``: displacement parts of the k eigenvectors of the zero cluster (both members of each
+    +-eps pair of a split double zero). The cluster holds k - k // 2 modes, as a conjugate pair is one
+    mode; their space is the dominant one of ``vec`` (left singular vectors), whichever members the
+    solver returned.
+    """
+    k = vec.shape[1]
+    if k == 0:
+        return vec
+    u, _, _ = np.linalg.svd(vec, full_matrices=False)
+    return u[:, : k - k // 2]
+
+
+def runs(n: int, close: Callable[[int, int], bool]) -> Iterator[tuple[int, int]]:
+    """Consecutive index ranges [i, j) of 0 .. n-1 whose members are all ``close(i, member)`` to the first."""
+    i = 0
+    while i < n:
+        j = i + 1
+        while j < n and close(i, j):
+            j += 1
+        yield i, j
+        i = j
+
+
+def degenerate_runs(lam: np.ndarray) -> Iterator[tuple[int, int]]:
+    """Index ranges [i, j) of equal eigenvalues in ``lam`` sorted by frequency: within
+    CLUSTER_RTOL |lambda| + LOW_RAD_S^2 / |lambda| (rad/s; |lambda| at least LOW_RAD_S). The second
+    term is the round-off floor of low modes, which splits the H9's lag-hinge pairs at 0.02 Hz by 3e-4
+    relative under a 1e-13 perturbation. Zero modes (lambda exactly 0) form a cluster of their own."""
+    size = np.maximum(np.abs(lam), LOW_RAD_S)
+    tol = CLUSTER_RTOL * size + LOW_RAD_S**2 / size
+    zero = lam == 0
+
+    def close(a: int, b: int) -> bool:
+        return bool(zero[a] == zero[b] and abs(lam[b] - lam[a]) <= tol[a])
+
+    return runs(len(lam), close)
+
+
+def null_columns(K: np.ndarray, vec: np.ndarray) -> np.ndarray:
+    """Whether each column of ``vec`` is a null vector of K (componentwise residual below NULL_RTOL)."""
+    if vec.shape[1] == 0:
+        return np.zeros(0, dtype=bool)
+    scale = np.max(np.abs(K) @ np.abs(vec), axis=0)
+    residual = np.max(np.abs(K @ vec), axis=0)
+    return residual <= NULL_RTOL * np.where(scale > 0, scale, 1.0)
+
+
+def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``lam`` and ``vec`` (sorted by frequency) with every degenerate cluster in its canonical basis
+    (module docstring) and one eigenvalue, the cluster's mean."""
+    lam, vec = lam.copy(), vec.copy()
+    forms = [family_forms(system), component_forms(system), blade_forms(system)]
+    forms = [f for f in forms if f]
+    for i, j in degenerate_runs(lam):
+        if j - i > 1:
+            vec[:, i:j] = split(system.M, vec[:, i:j], forms)
+            lam[i:j] = np.mean(lam[i:j])
+    return lam, vec
+
+
+def split(M: np.ndarray, V: np.ndarray, forms: list[Weights]) -> np.ndarray:
+    """Basis of span(V) that diagonalises ``forms[0]`` against V^H M V, its ties by ``forms[1]``, ..."""
+    if not forms or V.shape[1] < 2:
+        return V
+    V, d = _diagonalise(M, V, forms[0])
+    tol = TIE_RTOL * max(1.0, float(np.max(np.abs(d))))
+    out = V.copy()
+    for i, j in runs(len(d), lambda a, b: d[b] - d[a] <= tol):
+        if j - i > 1:
+            out[:, i:j] = split(M, V[:, i:j], forms[1:])
+    return out
+
+
+def _diagonalise(M: np.ndarray, V: np.ndarray, weights: Weights) -> tuple[np.ndarray, np.ndarray]:
+    """Basis of span(V) that diagonalises sum_w w (P V)^H M_P (P V) against V^H M V, and its values."""
+    G = V.conj().T @ (M @ V)
+    W = np.zeros_like(G)
+    for w, (P, MP) in weights:
+        PV = P @ V
+        W += w * (PV.conj().T @ (MP @ PV))
+    try:
+        d, C = sla.eigh(0.5 * (W + W.conj().T), 0.5 * (G + G.conj().T))
+    except np.linalg.LinAlgError:
+        return V, np.arange(V.shape[1], dtype=float)
+    return V @ C, d
+
+
+def _selection(M: np.ndarray, sel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(P, M_P) of the DOFs ``sel``: P picks them, M_P is their block of M."""
+    idx = np.flatnonzero(sel)
+    P = np.zeros((len(idx), M.shape[0]))
+    P[np.arange(len(idx)), idx] = 1.0
+    return P, M[np.ix_(idx, idx)]
+
+
+def family_forms(system: LinearSystem) -> list:
+    """Kinetic energy per DOF family, weighted 1 ... 6 in FAMILIES order."""
+    fam = np.asarray(system.dof_family)
+    return [(float(w), _selection(system.M, fam == f)) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
+
+
+def component_forms(system: LinearSystem) -> list:
+    """Kinetic energy per multiblade component of the blade DOFs, weighted 1, 2, ... in the order
+    collective, cos 1, sin 1, cos 2, sin 2, ..., differential.
+
+    Blade DOFs (``blade_index`` >= 0) are projected onto the orthonormal multiblade vectors
+    sqrt(1/N), sqrt(2/N) cos(m psi_k), sqrt(2/N) sin(m psi_k), ..., sqrt(1/N) (-1)^k over the blades
+    (psi_k = ``blade_azimuths_rad``) and measured with blade 1's mass block (a pure component has
+    share 1); an MBC system's
+    fixed-frame coordinates ``coll.*``, ``cyc1c.*``, ``cyc1s.*``, ... ``diff.*`` are selected by name.
+    """
+    n = system.n_blades
+    if n < 2:
+        return []
+    bi = np.asarray(system.blade_index)
+    if (bi >= 0).any():
+        return _blade_components(system)
+    names = _component_names(n)
+    prefix = np.array([label.split(".", 1)[0] for label in system.dof_labels])
+    return [(float(w), _selection(system.M, prefix == name)) for w, name in enumerate(names, start=1)
+            if (prefix == name).any()]
+
+
+def _component_names(n_blades: int) -> list[str]:
+    out = ["coll"]
+    for m in range(1, (n_blades - 1) // 2 + 1):
+        out += [f"cyc{m}c", f"cyc{m}s"]
+    return out + (["diff"] if n_blades % 2 == 0 else [])
+
+
+def _blade_components(system: LinearSystem) -> list:
+    """Projections of the blade DOFs onto the multiblade components (see :func:`component_forms`)."""
+    n = system.n_blades
+    bi, bd = np.asarray(system.blade_index), np.asarray(system.blade_dof)
+    psi = np.asarray(system.blade_azimuths_rad, float)
+    first = np.flatnonzero(bi == 0)
+    first = first[np.argsort(bd[first], kind="stable")]
+    row_of = {int(d): r for r, d in enumerate(bd[first])}
+    M1 = system.M[np.ix_(first, first)]
+    columns = [np.full(n, np.sqrt(1.0 / n))]
+    for m in range(1, (n - 1) // 2 + 1):
+        columns += [np.sqrt(2.0 / n) * np.cos(m * psi), np.sqrt(2.0 / n) * np.sin(m * psi)]
+    if n % 2 == 0:
+        columns.append(np.sqrt(1.0 / n) * np.cos(n // 2 * psi))
+    on_blade = np.flatnonzero(bi >= 0)
+    rows = np.array([row_of[int(d)] for d in bd[on_blade]])
+    out = []
+    for w, c in enumerate(columns, start=1):
+        P = np.zeros((len(first), system.n_dof))
+        P[rows, on_blade] = c[bi[on_blade]]
+        out.append((float(w), (P, M1)))
+    return out
+
+
+def blade_forms(system: LinearSystem) -> list:
+    """Blade 1's kinetic energy (a last tie-breaker for rotors that are not symmetric)."""
+    blade1 = np.asarray(system.blade_index) == 0
+    return [(1.0, _selection(system.M, blade1))] if blade1.any() else []
+
+
+def normalise(vec: np.ndarray) -> np.ndarray:
+    """Scale each column so its largest component is real and 1 (ties within PEAK_RTOL: the first DOF)."""
+    mag = np.abs(vec)
+    top = mag.max(axis=0, initial=0.0)
+    idx = np.argmax(mag >= (1.0 - PEAK_RTOL) * top, axis=0)
+    peak = vec[idx, np.arange(vec.shape[1])]
+    peak = np.where(np.abs(peak) > 0, peak, 1.0)
+    return vec / peak
