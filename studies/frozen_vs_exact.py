@@ -46,7 +46,7 @@ GROWTH_TOL = 0.01
 """1/s: a mode counts as unstable above this growth rate (doubling in under 70 s)."""
 FREE_BODY_HZ = 0.2
 """Modes below this are the free-body modes on their tiny springs: fragile in every variant and with
-spurious damping of either sign (GUIDE section 4; up to 0.05 1/s in the Exudyn frozen H9); left out."""
+spurious damping of either sign (docs/paper_readings.md; up to 0.05 1/s in the Exudyn frozen H9); left out."""
 
 
 def available_method(cfg: config.ModelConfig) -> str:

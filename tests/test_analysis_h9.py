@@ -47,7 +47,7 @@ def test_mbc_equals_floquet_on_the_reduced_h9(method: str) -> None:
 
 
 def test_exact_and_frozen_h9_differ_as_established(h9: LinearSystem) -> None:
-    """GUIDE section 4: the frozen H9 has the unstable pair near 6.136 Hz (Table 8's 14/15, damping
+    """docs/paper_readings.md: the frozen H9 has the unstable pair near 6.136 Hz (Table 8's 14/15, damping
     -0.0182); the exact (MBC) spectrum instead has a ground-resonance-like pair near 3.05 Hz with
     damping about -0.06 and no unstable mode near 6.1 Hz (growth > 0.01 1/s, modes above 0.2 Hz)."""
     def unstable(modes) -> list[tuple[float, float]]:  # free-body modes < 0.2 Hz: spurious damping

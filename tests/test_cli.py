@@ -1,4 +1,4 @@
-"""The h9 command line: the public contract of GUIDE.md section 2 (modes, compare)."""
+"""The h9 command line: the public contract of docs/cli_contract.md (modes, compare)."""
 
 import json
 from importlib import resources

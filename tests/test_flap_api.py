@@ -1,4 +1,4 @@
-"""The h9.flap API and the `h9 flap` command (GUIDE.md section 2)."""
+"""The h9.flap API and the `h9 flap` command (docs/cli_contract.md)."""
 
 import csv
 import io

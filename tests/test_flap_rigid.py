@@ -19,7 +19,7 @@ CONTROLS = ("theta0", "theta_s", "theta_c", "alpha_c")
 
 
 def table1(P: float, gamma: float, mu: float) -> dict[str, tuple[float, float, float, float]]:
-    """(CT, a0, a1, b1) derivatives of Table 1 (as reconstructed in notes/flap_method.md)."""
+    """(CT, a0, a1, b1) derivatives of Table 1 (as reconstructed in docs/flap_method.md)."""
     C = 8 * (P**2 - 1) / gamma
     D = 1 + C**2
     G = gamma / P**2

@@ -78,7 +78,7 @@ def test_coleman_isotropic_undamped_has_an_unstable_band() -> None:
 
 
 def test_frozen_misses_the_instability(cfg: config.ModelConfig) -> None:
-    """GUIDE section 5: at a speed inside a band the exact analysis is unstable, the frozen one is not,
+    """docs/mbc_floquet.md: at a speed inside a band the exact analysis is unstable, the frozen one is not,
     and the frozen eigenvalues do not depend on the azimuth of the instant."""
     sys = linear_system(cfg, 5.0)
     assert stability.growth_rate(analyse(sys, "mbc").eigenvalues) > 0.5

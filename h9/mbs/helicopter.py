@@ -7,7 +7,7 @@ Basic axes: x aft, y starboard, z up, main-rotor hub at the origin (paper Table 
   coordinates). The last one carries the fuselage (everything but the main rotor: Table 1's mass,
   CG and inertia, which include the tail rotor). Free-body springs on these six coordinates:
   translations at ``free_body_translation_hz`` with the total mass, rotations at
-  ``free_body_rotation_hz`` with the principal inertias (GUIDE section 4: this reproduces Table 7's
+  ``free_body_rotation_hz`` with the principal inertias (docs/paper_readings.md: this reproduces Table 7's
   0.0102 ... 0.0757 Hz).
 * ``susp.u, susp.v, susp.w, susp.alpha, susp.beta``: the elastic suspension at the lower end of the
   rigid massless 2 m shaft, in fuselage axes; ``susp.gamma``: drive-train torsion, the hub turning

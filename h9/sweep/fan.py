@@ -2,7 +2,7 @@
 
 :func:`campbell` runs every case at every requested speed, tracks the modes
 (:mod:`h9.sweep.tracking`), inserts mid-points where a step was ambiguous (up to ``refine`` halvings)
-and returns a :class:`Fan`. :func:`write` stores ``campbell.csv`` (GUIDE.md section 2: one row per
+and returns a :class:`Fan`. :func:`write` stores ``campbell.csv`` (docs/cli_contract.md: one row per
 requested speed and tracked mode) and ``campbell.json`` (configuration, versions, analysis, run stats).
 
 Tracks are handed over by count-conserving labels (:func:`track_labels`) and named by the one they
