@@ -133,6 +133,96 @@ def eigen_sparse(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     return lam, vec[:n]
 
 
+LOWEST_RESIDUAL = 1e-8
+"""Largest accepted relative residual of a mode from :func:`eigen_lowest`."""
+
+
+def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[np.ndarray, np.ndarray] | None:
+    """Eigenvalues (rad/s) and displacement eigenvectors, as :func:`eigen_sparse`, proven to contain the
+    lowest ``n_modes`` modes of a conservative gyroscopic system; None where that cannot be shown.
+
+    Applies where M is symmetric positive definite, K symmetric positive semi-definite and D skew
+    (blades on a fixed hub: D = Omega G). Every eigenvalue is then imaginary (x^H M x > 0, x^H K x >= 0,
+    x^H D x imaginary), so the ones nearest the real shift are the lowest, and Sylvester's law of inertia
+    counts the modes with 0 < Im lambda < w (half the zero cluster, as :func:`solve` keeps it): the
+    negative eigenvalues of the Hermitian K - w^2 M + i w D. The shift-invert solution (one mode more
+    than asked) is accepted if it has no real parts, if that count, at w midway between its n-th and
+    (n+1)-th mode, is ``n_modes``, and if each of those modes, its eigenvalue refined by
+    :func:`_rayleigh`, has a relative residual below LOWEST_RESIDUAL.
+    """
+    M, D, K = sys.M, sys.D, sys.K
+    if not (_symmetric(M, 1.0) and _symmetric(K, 1.0) and _symmetric(D, -1.0)):
+        return None
+    try:
+        sla.cholesky(M, check_finite=False)
+        s = 1.0 / np.sqrt(np.diag(M))
+        Ks = K * s[:, None] * s[None, :]  # so that the shift below is relative to every DOF alike
+        sla.cholesky(Ks + 1e-11 * max(float(np.max(np.abs(np.diag(Ks)))), 1.0) * np.eye(len(s)), check_finite=False)
+        lam, vec = eigen_sparse(sys, n_modes + 1, sigma)
+    except (np.linalg.LinAlgError, spla.ArpackError):
+        return None
+    moving = np.abs(lam) >= ZERO_RAD_S
+    if np.any(np.abs(lam.real[moving]) > 1e-6 * np.abs(lam[moving])):
+        return None
+    lam = _rayleigh(sys, lam, vec)
+    kept, x = _one_per_pair(lam, vec)
+    order = np.argsort(np.abs(kept.imag), kind="stable")
+    kept, x = kept[order], x[:, order]
+    if len(kept) <= n_modes:
+        return None
+    w_n, w_next = float(np.abs(kept[n_modes - 1].imag)), float(np.abs(kept[n_modes].imag))
+    if not w_next > w_n * (1.0 + 1e-9) + ZERO_RAD_S:
+        return None  # a tie across the boundary: leave it to the dense solution
+    w = 0.5 * (w_n + w_next)
+    _, d, _ = sla.ldl(K - w**2 * M + 1j * w * D, hermitian=True, check_finite=False)
+    if _negative_count(d) != n_modes:
+        return None
+    kept, x = kept[:n_modes], x[:, :n_modes]
+    res = (M @ x) * kept**2 + (D @ x) * kept + K @ x
+    m, c, k = (float(np.max(np.sum(np.abs(a), axis=0))) for a in (M, D, K))  # 1-norms
+    scale = (np.abs(kept) ** 2 * m + np.abs(kept) * c + k) * np.sum(np.abs(x), axis=0)
+    if np.any(np.sum(np.abs(res), axis=0) > LOWEST_RESIDUAL * scale):
+        return None
+    return lam, vec
+
+
+def _rayleigh(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray:
+    """Eigenvalues i w of a conservative gyroscopic system from their vectors' Rayleigh functional.
+
+    w is the root, nearest Im lambda, of -m w^2 - g w + k = 0 (m = x^H M x, i g = x^H D x, k = x^H K x):
+    exact for an exact vector and second order in its error, where the Ritz values of shift-invert lose
+    accuracy away from the shift (1e-9 relative at the 30th blade mode). The zero cluster is kept as it is.
+    """
+    m = np.real(np.einsum("ij,ij->j", vec.conj(), sys.M @ vec))
+    g = np.imag(np.einsum("ij,ij->j", vec.conj(), sys.D @ vec))
+    k = np.real(np.einsum("ij,ij->j", vec.conj(), sys.K @ vec))
+    root = np.sqrt(np.maximum(g**2 + 4 * m * k, 0.0))
+    roots = np.stack([(-g + root) / (2 * m), (-g - root) / (2 * m)])
+    w = roots[np.argmin(np.abs(roots - lam.imag), axis=0), np.arange(len(lam))]
+    return np.where(np.abs(lam) >= ZERO_RAD_S, 1j * w, lam)
+
+
+def _symmetric(a: np.ndarray, sign: float) -> bool:
+    """``a`` equals ``sign`` times its transpose to round-off (sign -1: skew)."""
+    size = max(float(np.max(np.abs(a), initial=0.0)), 1e-300)
+    return bool(np.max(np.abs(a - sign * a.T), initial=0.0) <= 1e-12 * size)
+
+
+def _negative_count(d: np.ndarray) -> int:
+    """Negative eigenvalues of the block-diagonal (1x1 and 2x2 blocks) factor of a Hermitian LDL^H."""
+    n, i, count = len(d), 0, 0
+    while i < n:
+        if i + 1 < n and d[i + 1, i] != 0:
+            a, b, c = d[i, i].real, d[i + 1, i], d[i + 1, i + 1].real
+            det = a * c - abs(b) ** 2
+            count += 1 if det < 0 else (2 if a + c < 0 else 0)
+            i += 2
+        else:
+            count += int(d[i, i].real < 0)
+            i += 1
+    return count
+
+
 def solve(
     sys: LinearSystem,
     n_modes: int | None = None,
@@ -142,13 +232,20 @@ def solve(
     """Complex modes of ``sys`` sorted by frequency; the lowest ``n_modes`` if given.
 
     ``auto`` uses the dense solver for up to 600 DOFs or when all modes are wanted, otherwise
-    sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless). If ARPACK
+    sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless); up to 600 DOFs
+    and at most a quarter of the modes wanted, it first tries :func:`eigen_lowest` (shift-invert
+    proven complete on conservative gyroscopic systems such as single blades). If ARPACK
     fails (its dneupd reordering error was seen at one H9 speed out of 81), the sparse solution is
     repeated about RETRY_SIGMA and then replaced by the dense one.
     """
+    found = None
+    if method == "auto" and n_modes is not None and 4 * (n_modes + 1) <= sys.n_dof <= 600:
+        found = eigen_lowest(sys, n_modes, sigma)  # None: not shown to be the lowest, dense below
     if method == "auto":
         method = "dense" if (n_modes is None or sys.n_dof <= 600) else "sparse"
-    if method == "sparse":
+    if found is not None:
+        lam, vec = found
+    elif method == "sparse":
         if n_modes is None:
             raise ValueError("the sparse solver needs n_modes")
         lam = vec = None

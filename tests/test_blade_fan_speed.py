@@ -1,0 +1,83 @@
+"""The certified shift-invert route of single-blade fans (h9.modes.eigen_lowest) gives the dense route's modes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from threadpoolctl import threadpool_limits
+
+from h9 import config, modes
+from h9.build import linear_system
+from h9.sweep.points import SpeedPolynomial, default_builder
+
+N_MODES = 34  # what a 30-mode fan asks for (guard modes included)
+
+
+@pytest.fixture(scope="module")
+def blade_poly() -> SpeedPolynomial:
+    poly = SpeedPolynomial.fit(default_builder("fem"), config.load("blade_articulated"), 8.0)
+    assert poly is not None
+    return poly
+
+
+@pytest.mark.parametrize("speed_hz", [0.0, 0.3, 3.3, 6.0, 8.0])
+def test_lowest_matches_dense(blade_poly: SpeedPolynomial, speed_hz: float) -> None:
+    system = blade_poly.at(speed_hz)
+    with threadpool_limits(1, user_api="blas"):
+        assert modes.eigen_lowest(system, N_MODES) is not None  # the fast route is taken
+        fast = modes.solve(system, N_MODES)
+        dense = modes.solve(system, N_MODES, method="dense")
+    assert fast.labels == dense.labels
+    # the slow hinge lag mode (f ~ 0.03 Hz per 0.3 Hz of rotor speed) is ill-conditioned: 1e-7 relative
+    # at 0.3 Hz in either solution, a few 1e-8 Hz; every other mode agrees to ~1e-10
+    np.testing.assert_allclose(fast.frequency_hz, dense.frequency_hz, rtol=1e-8, atol=1e-7)
+    np.testing.assert_allclose(fast.damping_ratio, dense.damping_ratio, atol=1e-9)
+    np.testing.assert_allclose(fast.family_energy, dense.family_energy, atol=1e-5)
+    assert np.min(np.diag(modes.mac(fast.shapes, dense.shapes))) > 1 - 1e-8
+
+
+def test_clamped_blade_matches_dense() -> None:
+    system = linear_system(config.load("blade_clamped"), 6.0, "fem")
+    with threadpool_limits(1, user_api="blas"):
+        assert modes.eigen_lowest(system, N_MODES) is not None
+        fast, dense = modes.solve(system, N_MODES), modes.solve(system, N_MODES, method="dense")
+    assert fast.labels == dense.labels
+    np.testing.assert_allclose(fast.frequency_hz, dense.frequency_hz, rtol=1e-8, atol=1e-7)
+
+
+def test_refused_without_gyroscopic_structure(blade_poly: SpeedPolynomial) -> None:
+    system = blade_poly.at(6.0)
+    damped = system.with_matrices(system.M, system.D + 1e-3 * system.K, system.K)
+    assert modes.eigen_lowest(damped, N_MODES) is None
+    softened = system.with_matrices(system.M, system.D, system.K - 1e3 * system.M)  # indefinite K
+    assert modes.eigen_lowest(softened, N_MODES) is None
+    # and solve still answers, by the dense route
+    np.testing.assert_allclose(modes.solve(damped, N_MODES).eigenvalues,
+                               modes.solve(damped, N_MODES, method="dense").eigenvalues, rtol=1e-9)
+
+
+def test_a_missed_mode_is_caught(blade_poly: SpeedPolynomial, monkeypatch: pytest.MonkeyPatch) -> None:
+    system = blade_poly.at(6.0)
+    real = modes.eigen_sparse
+
+    def drop_one_pair(sys, n_modes, sigma=-0.5):
+        lam, vec = real(sys, n_modes, sigma)
+        target = np.argsort(np.abs(lam))[10]  # one mode well inside the wanted set, both of its conjugates
+        keep = np.abs(lam - lam[target]) > 1e-9 * abs(lam[target])
+        keep &= np.abs(lam - np.conj(lam[target])) > 1e-9 * abs(lam[target])
+        return lam[keep], vec[:, keep]
+
+    monkeypatch.setattr(modes, "eigen_sparse", drop_one_pair)
+    assert modes.eigen_lowest(system, N_MODES) is None
+    monkeypatch.setattr(modes, "eigen_sparse", real)
+    assert modes.eigen_lowest(system, N_MODES) is not None
+
+
+def test_negative_count_is_the_inertia() -> None:
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 7, 40):
+        a = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
+        h = a + a.conj().T
+        _, d, _ = sla.ldl(h, hermitian=True)
+        assert modes._negative_count(d) == int(np.sum(np.linalg.eigvalsh(h) < 0))
