@@ -16,6 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.transforms import Bbox  # noqa: E402
 
 FAMILY_COLOURS = {"F": "tab:blue", "L": "tab:red", "T": "tab:green", "S": "tab:purple", "R": "0.35",
                   "U": "tab:orange"}
@@ -158,11 +159,23 @@ def _speed_axes(ax: plt.Axes, operating_hz: float | None, ylabel: str, title: st
         ax.set_title(title, fontsize=9)
 
 
-def save(fig: plt.Figure, path: str | Path) -> Path:
-    """Write ``fig`` (PNG, 150 dpi) and close it."""
+PNG_DPI = 150
+
+
+def save(fig: plt.Figure, path: str | Path, quick_bbox: bool = False) -> Path:
+    """Write ``fig`` (PNG, PNG_DPI, cropped to its tight bounding box) and close it.
+
+    ``quick_bbox`` takes the tight box from the artists' extents at once instead of after the extra
+    (unrendered) draw matplotlib makes for it: the same pixels for 2D figures without a layout engine
+    (the fans), a third less time. zlib level 1: the same pixels as the default level, written faster.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=150, bbox_inches="tight")
+    bbox: str | Bbox = "tight"
+    if quick_bbox:
+        fig.dpi = PNG_DPI  # text extents as savefig will draw them
+        bbox = fig.get_tightbbox(fig.canvas.get_renderer()).padded(matplotlib.rcParams["savefig.pad_inches"])
+    fig.savefig(path, dpi=PNG_DPI, bbox_inches=bbox, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return path
 
@@ -178,13 +191,13 @@ def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarra
     draw_fan(ax, speeds_hz, frequency_hz, names, families=families)
     frequency_axes(ax, speeds_hz, fmax, n_blades, operating_hz, title)
     family_legend(ax, names)
-    paths = [save(fig, Path(out_dir) / f"{stem}_frequency.png")]
+    paths = [save(fig, Path(out_dir) / f"{stem}_frequency.png", quick_bbox=True)]
     fig, ax = plt.subplots(figsize=(7, 4))
     visible = damping_in_band(frequency_hz, damping, fmin_damping, fmax)
     draw_fan(ax, speeds_hz, visible, names, families=families)
     damping_axes(ax, speeds_hz, visible, operating_hz, title)
     family_legend(ax, names)
-    paths.append(save(fig, Path(out_dir) / f"{stem}_damping.png"))
+    paths.append(save(fig, Path(out_dir) / f"{stem}_damping.png", quick_bbox=True))
     return paths
 
 
