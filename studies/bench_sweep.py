@@ -1,5 +1,9 @@
-"""Benchmark: an H9 frozen fan of 81 speeds x 60 modes, h9's sweep against the plain route.
+"""Benchmark: an H9 frozen fan of 81 speeds x 60 modes, h9's sweep against the plain route; the blade fan's cost.
 
+* The single-blade fan as a user runs it: the whole process ``h9 campbell blade_articulated --speeds 0:8:0.1
+  --out DIR`` (a new DIR, PNGs included) against one single-point run ``h9 modes blade_articulated --speed 6``,
+  both timed from outside (``subprocess``, start-up included) in turn, ``--repeat`` times after one untimed
+  warm-up; printed: min and median seconds of each and the median of the pairwise ratios fan / point.
 * h9's path: ``h9.sweep.campbell`` on the FEM H9 with ``jobs`` processes; M, D, K come from the exact
   quadratic-in-speed shortcut (three builds fit M, D, K = X0 + Omega X1 + Omega^2 X2, checked against a
   fourth), each point is a sparse shift-invert eigen-solution of the 60 lowest modes, then tracking.
@@ -8,15 +12,20 @@
   all eigenvalues); timed on ``--plain-points`` speeds and extrapolated per point.
 * Check: the shortcut's eigenvalues against a direct build at three speeds.
 
-Run: ``python studies/bench_sweep.py [--jobs 2] [--plain-points 3] [--log results/fans/bench_sweep.txt]``;
-prints seconds per point and ratio; ``--log`` also adds the lines, dated and with the load average, to the
-top of that file (the benchmark's record).
+Run: ``python studies/bench_sweep.py [--jobs 2] [--plain-points 3] [--repeat 3] [--blade-only]
+[--log results/fans/bench_sweep.txt]``; prints seconds per point and ratios; ``--blade-only`` skips the H9
+part; ``--log`` also adds the lines, dated and with the load average, to the top of that file (the
+benchmark's record).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -44,6 +53,33 @@ def plain_point(cfg: config.ModelConfig, speed_hz: float) -> tuple[float, np.nda
     values, _ = tree.mbs.ComputeODE2Eigenvalues(simulation_settings(), computeComplexEigenvalues=True,
                                                 useAbsoluteValues=False)
     return time.perf_counter() - t0, np.asarray(values)
+
+
+def h9_command() -> list[str]:
+    """The ``h9`` console script beside this interpreter (as a user runs it), else ``python -m h9.cli``."""
+    script = Path(sys.executable).with_name("h9")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "h9.cli"]
+
+
+def process_seconds(args: list[str]) -> float:
+    """Wall seconds of one whole process (start-up included); its output is discarded, a failure raised."""
+    t0 = time.perf_counter()
+    subprocess.run(args, check=True, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return time.perf_counter() - t0
+
+
+def blade_processes(repeat: int) -> tuple[list[float], list[float]]:
+    """Seconds of the single point and of the blade fan, run in turn ``repeat`` times after one warm-up."""
+    h9 = h9_command()
+    point = [*h9, "modes", "blade_articulated", "--speed", "6"]
+    process_seconds(point)  # warm-up: files in the page cache, as for a user's second run
+    t_point, t_fan = [], []
+    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
+        for k in range(repeat):
+            t_point.append(process_seconds(point))
+            t_fan.append(process_seconds([*h9, "campbell", "blade_articulated", "--speeds", SPEEDS,
+                                          "--out", str(Path(tmp) / f"fan{k}")]))  # a new directory: no cache
+    return t_point, t_fan
 
 
 def shortcut_check(cfg: config.ModelConfig, speeds: list[float]) -> float:
@@ -79,6 +115,8 @@ def main() -> None:
     ap.add_argument("--plain-points", type=int, default=3)
     ap.add_argument("--refine", type=int, default=0,
                     help="refinement rounds (0: exactly the 81 points the plain route would compute)")
+    ap.add_argument("--repeat", type=int, default=3, help="whole-process runs of the blade fan and the single point")
+    ap.add_argument("--blade-only", action="store_true", help="only the blade timings (no H9 sweep, no plain route)")
     ap.add_argument("--log", help="also record the lines at the top of this file (after its first line)")
     args = ap.parse_args()
     lines: list[str] = []
@@ -90,6 +128,17 @@ def main() -> None:
     cfg = config.load("h9")
     speeds = parse_speeds(SPEEDS)
 
+    t_point, t_fan = blade_processes(args.repeat)
+    ratios = [f / p for f, p in zip(t_fan, t_point)]
+    report(f"whole processes, {args.repeat} runs each (min / median): single point `h9 modes blade_articulated "
+           f"--speed 6` {min(t_point):.2f} / {statistics.median(t_point):.2f} s; blade fan `h9 campbell "
+           f"blade_articulated --speeds {SPEEDS} --out DIR` {min(t_fan):.2f} / {statistics.median(t_fan):.2f} s")
+    report(f"blade fan / single point = {statistics.median(ratios):.2f} (median of the pairs; min {min(ratios):.2f},"
+           f" max {max(ratios):.2f})")
+    if args.blade_only:
+        if args.log:
+            _record(Path(args.log), lines, args)
+        return
     t_blade, cpu_blade, _ = timed(config.load("blade_articulated"), speeds, 20, args.jobs, args.refine)
     report(f"single blade, 81 speeds x 20 modes, jobs={args.jobs}: {t_blade:.1f} s wall, {cpu_blade:.1f} s CPU")
     t_h9, cpu_h9, fan = timed(cfg, speeds, N_MODES, args.jobs, args.refine)
@@ -119,7 +168,9 @@ def _record(path: Path, lines: list[str], args: argparse.Namespace) -> None:
     old = path.read_text().splitlines() if path.exists() else [f"# studies/bench_sweep.py, {os.cpu_count()} cores"]
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    section = [f"## {stamp}, --jobs {args.jobs} --plain-points {args.plain_points}, load average {load}", *lines, ""]
+    options = f"--jobs {args.jobs} --plain-points {args.plain_points} --repeat {args.repeat}" + (
+        " --blade-only" if args.blade_only else "")
+    section = [f"## {stamp}, {options}, load average {load}", *lines, ""]
     rest = "\n".join(old[1:]).strip("\n")
     path.write_text("\n".join([old[0], "", *section, rest]).rstrip("\n") + "\n")
 
