@@ -145,10 +145,11 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     (blades on a fixed hub: D = Omega G). Every eigenvalue is then imaginary (x^H M x > 0, x^H K x >= 0,
     x^H D x imaginary), so the ones nearest the real shift are the lowest, and Sylvester's law of inertia
     counts the modes with 0 < Im lambda < w (half the zero cluster, as :func:`solve` keeps it): the
-    negative eigenvalues of the Hermitian K - w^2 M + i w D. The shift-invert solution (one mode more
-    than asked) is accepted if it has no real parts, if that count, at w midway between its n-th and
-    (n+1)-th mode, is ``n_modes``, and if each of those modes, its eigenvalue refined by
-    :func:`_rayleigh`, has a relative residual below LOWEST_RESIDUAL.
+    negative eigenvalues of the Hermitian K - w^2 M + i w D. The shift-invert solution (two modes more
+    than asked) is accepted if it has no real parts, if that count, at w in the gap after mode
+    ``n_modes + 1`` (a spare one, so no cluster straddles the cut), is ``n_modes + 1``, and if each of
+    those modes, its eigenvalue refined by :func:`_rayleigh`, has a relative residual below
+    LOWEST_RESIDUAL. Eigenpairs are returned raw (both of every conjugate pair), as solve expects.
     """
     M, D, K = sys.M, sys.D, sys.K
     if not (_symmetric(M, 1.0) and _symmetric(K, 1.0) and _symmetric(D, -1.0)):
@@ -158,26 +159,27 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
         s = 1.0 / np.sqrt(np.diag(M))
         Ks = K * s[:, None] * s[None, :]  # so that the shift below is relative to every DOF alike
         sla.cholesky(Ks + 1e-11 * max(float(np.max(np.abs(np.diag(Ks)))), 1.0) * np.eye(len(s)), check_finite=False)
-        lam, vec = eigen_sparse(sys, n_modes + 1, sigma)
+        lam, vec = eigen_sparse(sys, n_modes + 2, sigma)
     except (np.linalg.LinAlgError, spla.ArpackError):
         return None
     moving = np.abs(lam) >= ZERO_RAD_S
     if np.any(np.abs(lam.real[moving]) > 1e-6 * np.abs(lam[moving])):
         return None
     lam = _rayleigh(sys, lam, vec)
-    kept, x = _one_per_pair(lam, vec)
-    order = np.argsort(np.abs(kept.imag), kind="stable")
-    kept, x = kept[order], x[:, order]
-    if len(kept) <= n_modes:
+    zero = np.abs(lam) < ZERO_RAD_S
+    upper = np.flatnonzero(~zero & (lam.imag > 0))
+    upper = upper[np.argsort(lam.imag[upper], kind="stable")]
+    n_up = n_modes + 1 - int(np.sum(zero)) // 2  # one spare mode: solve's cut may extend past n_modes
+    if np.sum(zero) % 2 or n_up < 1 or len(upper) <= n_up:
         return None
-    w_n, w_next = float(np.abs(kept[n_modes - 1].imag)), float(np.abs(kept[n_modes].imag))
-    if not w_next > w_n * (1.0 + 1e-9) + ZERO_RAD_S:
-        return None  # a tie across the boundary: leave it to the dense solution
+    w_n, w_next = float(lam.imag[upper[n_up - 1]]), float(lam.imag[upper[n_up]])
+    if not w_next - w_n > 1e-6 * w_n + 1e-2:
+        return None  # no gap after the spare mode (a cluster across it): leave it to the dense solution
     w = 0.5 * (w_n + w_next)
     _, d, _ = sla.ldl(K - w**2 * M + 1j * w * D, hermitian=True, check_finite=False)
-    if _negative_count(d) != n_modes:
+    if _negative_count(d) != n_modes + 1:
         return None
-    kept, x = kept[:n_modes], x[:, :n_modes]
+    kept, x = lam[upper[:n_up]], vec[:, upper[:n_up]]
     res = (M @ x) * kept**2 + (D @ x) * kept + K @ x
     m, c, k = (float(np.max(np.sum(np.abs(a), axis=0))) for a in (M, D, K))  # 1-norms
     scale = (np.abs(kept) ** 2 * m + np.abs(kept) * c + k) * np.sum(np.abs(x), axis=0)
