@@ -4,7 +4,8 @@ Where eigenvalues coincide, any basis of their eigenspace is an eigenbasis, and 
 eigen-solver returns depends on the CPU, the BLAS and the last bits of the matrices. h9 replaces it
 by one fixed by the physics:
 
-* **Zero cluster** (|lambda| < NULL_RAD_S and K x = 0: free hinges and free bodies at rest). A
+* **Zero cluster** (|lambda| below what round-off of K can resolve, :func:`null_columns`: free
+  hinges and free bodies at rest). A
   double zero of the first-order form splits under round-off into +-eps pairs whose displacement
   parts are nearly parallel; :func:`zero_subspace` keeps the displacement space they span (its dimension is the
   number of zero modes), whichever half of the pairs the solver returned.
@@ -33,16 +34,16 @@ ZERO_RAD_S = 1e-3
 """Eigenvalues with |lambda| below this (rad/s) have damping ratio 0 (frequency and damping are
 meaningless there)."""
 
-NULL_RAD_S = 0.1
-"""Largest |lambda| (rad/s) of a zero mode. A double zero (a free hinge at rest) splits under a
-relative perturbation delta of M, D, K into +-sqrt(delta) omega_s, omega_s ~ 1e4 rad/s on the H9: 3e-3
-rad/s for delta = 1e-13, and 1e-2 rad/s from the dense eigen-solver's own round-off. Magnitude alone
-cannot tell them from slow physical modes (the exact H9 at 6 Hz has one at 4e-3 rad/s), so a zero
-mode must also be a null vector of K (NULL_RTOL)."""
+NULL_RAD_S = 1.0
+"""Modes below this |lambda| (rad/s) are tested for being zero modes (:func:`null_columns`)."""
 
-NULL_RTOL = 1e-8
-"""Componentwise residual max|K x| / max(|K| |x|) below which x is a null vector of K. Split zeros of
-the H9 give 1e-11 ... 3e-10 (also after a 1e-13 perturbation); its slow 4e-3 rad/s mode 2e-5."""
+NULL_DELTA = 1e-10
+"""A slow mode is a zero mode when |lambda|^2 lies within what a relative error of NULL_DELTA in the
+entries of K makes of its Rayleigh quotient. A double zero (a free hinge at rest) splits under a
+relative perturbation of M, D, K into +-eps pairs, eps up to 1e-2 rad/s on the H9 (the dense solver's
+own round-off acts like 1e-12): magnitude alone cannot tell them from slow physical modes (the exact
+H9 at 6 Hz has one at 4e-3 rad/s). Measured ratio |lambda|^2 / noise(delta = 1): split zeros 2e-13
+... 6e-12, the H9's free-body modes at rest 1.1e-9 and more, its slow exact mode 1.7e-7."""
 
 LOW_RAD_S = 1e-2
 """Round-off floor of low eigenvalues (rad/s): a perturbation of the stiffness moves lambda^2 by an
@@ -106,13 +107,16 @@ def degenerate_runs(lam: np.ndarray) -> Iterator[tuple[int, int]]:
     return runs(len(lam), close)
 
 
-def null_columns(K: np.ndarray, vec: np.ndarray) -> np.ndarray:
-    """Whether each column of ``vec`` is a null vector of K (componentwise residual below NULL_RTOL)."""
+def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Whether each mode (eigenvalue, displacement column) is a zero mode: |lambda|^2 at most
+    NULL_DELTA sqrt(sum_ij |x_i K_ij x_j|^2) / x^H M x, the spread of its Rayleigh quotient under
+    independent relative errors NULL_DELTA of the entries of K."""
     if vec.shape[1] == 0:
         return np.zeros(0, dtype=bool)
-    scale = np.max(np.abs(K) @ np.abs(vec), axis=0)
-    residual = np.max(np.abs(K @ vec), axis=0)
-    return residual <= NULL_RTOL * np.where(scale > 0, scale, 1.0)
+    a = np.abs(vec) ** 2
+    noise = np.sqrt(np.einsum("ik,ij,jk->k", a, K**2, a))
+    mass = np.real(np.einsum("ik,ij,jk->k", vec.conj(), M, vec))
+    return np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise
 
 
 def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

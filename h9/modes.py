@@ -269,7 +269,7 @@ def from_eigenpairs(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray, n_modes
     (:mod:`h9.canonical`), the lowest ``n_modes`` if given, extended to the end of a degenerate cluster
     that the cut would split (which members fall below it would be round-off).
     """
-    lam, vec = _one_per_pair(lam, vec, sys.K)
+    lam, vec = _one_per_pair(lam, vec, sys.M, sys.K)
     order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
     lam, vec = canonical.canonical_basis(sys, lam[order], vec[:, order])
     if n_modes is not None and n_modes < len(lam):
@@ -280,14 +280,14 @@ def from_eigenpairs(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray, n_modes
     return Modes(lam, vec, energy, label_modes(lam, energy))
 
 
-def _one_per_pair(lam: np.ndarray, vec: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _one_per_pair(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Keep Im > 0 of complex pairs, every real eigenvalue, and the zero modes' displacement space
-    (eigenvalue 0; :func:`h9.canonical.zero_subspace`). Zero modes are those below NULL_RAD_S whose
-    shape is a null vector of the stiffness ``K`` (:func:`h9.canonical.null_columns`)."""
+    (eigenvalue 0; :func:`h9.canonical.zero_subspace`). Zero modes are the slow modes whose frequency
+    round-off of ``K`` cannot resolve (:func:`h9.canonical.null_columns`; M and K of the system)."""
     tol_im = 1e-9 * max(1.0, float(np.max(np.abs(lam), initial=0.0)))
     zero = np.zeros(len(lam), dtype=bool)
     low = np.flatnonzero(np.abs(lam) < canonical.NULL_RAD_S)
-    zero[low] = canonical.null_columns(K, vec[:, low])
+    zero[low] = canonical.null_columns(lam[low], vec[:, low], M, K)
     real = (np.abs(lam.imag) <= tol_im) & ~zero
     keep = np.flatnonzero(((lam.imag > tol_im) | real) & ~zero)
     null = canonical.zero_subspace(vec[:, zero])

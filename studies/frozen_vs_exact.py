@@ -169,7 +169,7 @@ def floquet_cost(method: str) -> str:
         t1 = time.perf_counter()
         mono = floquet.monodromy(periodic, n_steps=steps)
         t2 = time.perf_counter()
-        lam, _ = _one_per_pair(*floquet.exponents(red, mono, "fixed"), red.K)
+        lam, _ = _one_per_pair(*floquet.exponents(red, mono, "fixed"), red.M, red.K)
         ref = np.linalg.eigvals(mbc.mbc_system(red).state_matrix())
         err = max(float(np.min(np.abs(ref - x)) / abs(x)) for x in lam if abs(x) > 0.1)
         red_err = max(float(np.min(np.abs(ref - x)) / abs(x)) for x in exact)

@@ -36,7 +36,7 @@ def test_mbc_equals_floquet_on_the_reduced_h9(method: str) -> None:
     mode below 0.1 rad/s is held to 1e-7 rad/s absolute instead."""
     red = reduce(_h9(method), 6)
     periodic = PeriodicSystem.from_system(red)
-    lam, _ = _one_per_pair(*floquet.exponents(red, floquet.monodromy(periodic, n_steps=1024), "fixed"), red.K)
+    lam, _ = _one_per_pair(*floquet.exponents(red, floquet.monodromy(periodic, n_steps=1024), "fixed"), red.M, red.K)
     ref = np.linalg.eigvals(mbc.mbc_system(red).state_matrix())
     ref = ref[ref.imag >= -1e-9]
     assert len(lam) == len(ref) == red.n_dof
