@@ -31,8 +31,7 @@ import scipy.linalg as sla
 from h9.linear import FAMILIES, LinearSystem
 
 ZERO_RAD_S = 1e-3
-"""Eigenvalues with |lambda| below this (rad/s) have damping ratio 0 (frequency and damping are
-meaningless there)."""
+"""Eigenvalues with |lambda| below this (rad/s) are zero modes, and have damping ratio 0."""
 
 NULL_RAD_S = 1.0
 """Modes below this |lambda| (rad/s) are tested for being zero modes (:func:`null_columns`)."""
@@ -108,15 +107,16 @@ def degenerate_runs(lam: np.ndarray) -> Iterator[tuple[int, int]]:
 
 
 def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray) -> np.ndarray:
-    """Whether each mode (eigenvalue, displacement column) is a zero mode: |lambda|^2 at most
-    NULL_DELTA sqrt(sum_ij |x_i K_ij x_j|^2) / x^H M x, the spread of its Rayleigh quotient under
-    independent relative errors NULL_DELTA of the entries of K."""
+    """Whether each mode (eigenvalue, displacement column) is a zero mode: |lambda| below ZERO_RAD_S,
+    or |lambda|^2 at most NULL_DELTA sqrt(sum_ij |x_i K_ij x_j|^2) / x^H M x, the spread of its
+    Rayleigh quotient under independent relative errors NULL_DELTA of the entries of K (a reduced
+    system's K, whose zero entries are round-off themselves, needs the first rule)."""
     if vec.shape[1] == 0:
         return np.zeros(0, dtype=bool)
     a = np.abs(vec) ** 2
     noise = np.sqrt(np.einsum("ik,ij,jk->k", a, K**2, a))
     mass = np.real(np.einsum("ik,ij,jk->k", vec.conj(), M, vec))
-    return np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise
+    return (np.abs(lam) < ZERO_RAD_S) | (np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise)
 
 
 def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
