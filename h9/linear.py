@@ -17,10 +17,21 @@ What every DOF is lives in its :class:`Dofs` table (``system.dofs``; the same co
 
 ``omega_rad_s`` is the main-rotor speed and ``blade_azimuths_rad`` the azimuth of every blade at the
 instant the matrices were evaluated (frozen linearization).
+
+Round-off test switch: with the environment variable ``H9_PERTURB_RTOL`` set (e.g. ``1e-13``; the test
+suite's ``pytest --perturb 1e-13`` sets it), every LinearSystem built scales each entry of M, D and K by
+(1 + rtol r), r in [-1, 1] pseudo-random, seeded by the matrix's name and shape (deterministic; the same
+pattern for every matrix of a shape). r is symmetric, so symmetric parts stay symmetric (M) and skew
+parts skew (gyroscopic D); zeros stay zero. Arrays a system already holds are not perturbed again when
+passed on (:meth:`LinearSystem.with_matrices`, ``dataclasses.replace``, :meth:`LinearSystem.load`). Read
+in :func:`perturbation_rtol` only; unset, empty or 0: off. Results that change by more than their
+tolerance under it depend on round-off.
 """
 
 from __future__ import annotations
 
+import os
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -28,6 +39,28 @@ from typing import Any
 import numpy as np
 
 FAMILIES = ("F", "L", "T", "S", "R", "U")
+
+PERTURB_ENV = "H9_PERTURB_RTOL"
+_perturbed: weakref.WeakValueDictionary[int, np.ndarray] = weakref.WeakValueDictionary()
+"""Arrays the switch produced (by id), so that a system passing them on does not perturb them twice."""
+
+
+def perturbation_rtol() -> float:
+    """The round-off test switch (module docstring): relative size from ``H9_PERTURB_RTOL``, 0 when off."""
+    value = os.environ.get(PERTURB_ENV, "").strip()
+    return float(value) if value else 0.0
+
+
+def _perturb(a: np.ndarray, name: str, rtol: float) -> np.ndarray:
+    """``a`` scaled entry by entry by 1 + rtol r, r symmetric in [-1, 1] seeded by ``name`` and the shape."""
+    if _perturbed.get(id(a)) is a:
+        return a
+    n = a.shape[0]
+    r = np.random.default_rng([n, "MDK".index(name)]).uniform(-1.0, 1.0, (n, n))
+    r = np.triu(r) + np.triu(r, 1).T
+    out = a * (1.0 + rtol * r)
+    _perturbed[id(out)] = out
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,6 +137,10 @@ class LinearSystem:
                 raise ValueError(f"{name} contains NaN or inf")
         if len(self.dofs) != n:
             raise ValueError(f"the DOF table has {len(self.dofs)} entries, expected {n}")
+        rtol = perturbation_rtol()
+        if rtol:
+            for name in ("M", "D", "K"):
+                object.__setattr__(self, name, _perturb(getattr(self, name), name, rtol))
 
     dof_labels = property(lambda self: self.dofs.labels, doc="unique DOF names (Dofs.labels)")
     dof_family = property(lambda self: self.dofs.families, doc="DOF families (Dofs.families)")
@@ -158,7 +195,10 @@ class LinearSystem:
     def load(cls, path: str) -> LinearSystem:
         """Read a system written by :meth:`save`."""
         d = np.load(path)
+        M, D, K = d["M"], d["D"], d["K"]
+        for a in (M, D, K):  # as saved: not perturbed again (module docstring)
+            _perturbed[id(a)] = a
         dofs = Dofs(tuple(str(s) for s in d["dof_labels"]), tuple(str(s) for s in d["dof_family"]),
                     d["blade_index"], d["blade_dof"], d["dof_position_m"])
-        return cls(M=d["M"], D=d["D"], K=d["K"], dofs=dofs, omega_rad_s=float(d["omega_rad_s"]),
+        return cls(M=M, D=D, K=K, dofs=dofs, omega_rad_s=float(d["omega_rad_s"]),
                    blade_azimuths_rad=tuple(float(a) for a in d["blade_azimuths_rad"]))

@@ -49,3 +49,39 @@ def test_save_and_load_round_trip(tmp_path):
         np.testing.assert_array_equal(getattr(back, name), getattr(system, name))
     assert back.dof_labels == system.dof_labels and back.dof_family == system.dof_family
     assert back.omega_rad_s == system.omega_rad_s and back.blade_azimuths_rad == system.blade_azimuths_rad
+
+
+def test_round_off_switch_perturbs_every_matrix_by_the_requested_relative_size(monkeypatch):
+    """H9_PERTURB_RTOL (pytest --perturb): every entry of M, D, K scaled by 1 + rtol r, |r| <= 1, the same
+    pattern on both sides of the diagonal (M symmetric, gyroscopic D skew stay so); deterministic; arrays a
+    system holds pass on unperturbed (replace, with_matrices); off (unset, empty, 0) changes nothing."""
+    from dataclasses import replace
+
+    from h9.linear import PERTURB_ENV
+
+    monkeypatch.delenv(PERTURB_ENV, raising=False)
+    plain = build.linear_system(config.load("blade_articulated"), 6.0)
+    assert np.abs(plain.D).max() > 0 and np.array_equal(plain.D, -plain.D.T)  # the blade's D: gyroscopic, skew
+    for off in ("", "0"):
+        monkeypatch.setenv(PERTURB_ENV, off)
+        again = LinearSystem(plain.M, plain.D, plain.K, plain.dofs)
+        assert again.M is plain.M and again.D is plain.D and again.K is plain.K
+    rtol = 1e-13
+    monkeypatch.setenv(PERTURB_ENV, repr(rtol))
+    one = LinearSystem(plain.M, plain.D, plain.K, plain.dofs)
+    two = LinearSystem(plain.M.copy(), plain.D.copy(), plain.K.copy(), plain.dofs)
+    for name in ("M", "D", "K"):
+        a, p = getattr(plain, name), getattr(one, name)
+        nz = a != 0
+        rel = p[nz] / a[nz] - 1
+        assert np.all(p[~nz] == 0)
+        # uniform r: the largest |r| of thousands of entries is within 1 % of 1, and the mean |r| near 1/2
+        assert 0.99 * rtol < np.abs(rel).max() <= rtol * (1 + 1e-3), name
+        assert 0.4 * rtol < np.abs(rel).mean() < 0.6 * rtol, name
+        np.testing.assert_array_equal(getattr(two, name), p)
+    np.testing.assert_array_equal(one.M, one.M.T)
+    np.testing.assert_array_equal(one.D, -one.D.T)
+    passed_on = replace(one, at_azimuth=None)
+    derived = one.with_matrices(one.M, one.D, 2.0 * plain.K)
+    assert passed_on.M is one.M and passed_on.D is one.D and passed_on.K is one.K
+    assert derived.M is one.M and not np.array_equal(derived.K, 2.0 * plain.K)
