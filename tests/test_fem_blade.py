@@ -7,6 +7,7 @@ import pytest
 
 from h9 import config
 from h9.compare import compare_table
+from h9.linear import perturbation_rtol
 from h9.modes import solve
 from h9.structure.assembly import linear_system
 from h9.structure.blade import mesh
@@ -105,16 +106,42 @@ def test_rigid_hinged_blade_flap_frequency(e):
     assert family_frequencies(cfg, speed_hz, "F")[0] / speed_hz == pytest.approx(nu, rel=1e-4)
 
 
+def _jiggled(system, delta, seed):
+    """``system`` with every entry of M, D, K scaled by 1 + delta r, r symmetric, uniform in [-1, 1]."""
+    n = system.n_dof
+    r = np.random.default_rng(seed).uniform(-1.0, 1.0, (n, n))
+    r = np.triu(r) + np.triu(r, 1).T
+    return system.with_matrices(system.M * (1 + delta * r), system.D * (1 + delta * r), system.K * (1 + delta * r))
+
+
 def test_mesh_convergence():
-    """Refining the articulated blade converges at the Hermite / linear-element rate."""
-    freqs = []
+    """Refining the articulated blade converges at the Hermite / linear-element rate: the change of a mode's
+    frequency from 64 to 128 elements is at most a third of that from 32 to 64 (Hermite bending ~16x, linear
+    torsion and extension ~4x), judged on every mode whose change is well above its round-off floor.
+
+    The floor is measured, not guessed: the frequency change under a perturbation of every matrix entry by a
+    relative 1e-15 (about 5 ulp, the size of assembly round-off) or by the round-off test switch's size when
+    that is on (pytest --perturb), at each mesh. A new input also re-rounds the eigen-solver, so the change
+    includes the solver's own noise. The rigid-blade modes (1.L and 1.F: no discretisation error of their
+    own) sit at this floor: 1.L's frequency moves by ~4e-7 relative under 1e-13 at 64 elements, ~7e-6 at 128
+    (the elastic stiffness EI/h^3 grows with the mesh while the lag restoring stiffness is centrifugal), so
+    its mesh-to-mesh changes of 1e-7 are noise (the 64/128/256 values wander). A mode is judged when its
+    change is 10x its largest floor; the elastic modes 6-12 change by 5e-7 .. 1e-5 from 64 to 128 elements,
+    far above any floor up to the switch's 1e-13, so they are always judged."""
+    delta = max(1e-15, perturbation_rtol())
+    freqs, floors = [], []
     for n in (32, 64, 128):
         cfg = config.load("blade_articulated", {"blade.n_elements": n, "blade.tension": "exact"})
-        freqs.append(solve(linear_system(cfg, 6.0), 12).frequency_hz)
+        system = linear_system(cfg, 6.0)
+        f = solve(system, 12).frequency_hz
+        freqs.append(f)
+        floors.append(np.abs(solve(_jiggled(system, delta, n), 12).frequency_hz / f - 1))
     f32, f64, f128 = freqs
     d1 = np.abs(f64 / f32 - 1)
     d2 = np.abs(f128 / f64 - 1)
-    assert np.all(d2 <= d1 / 3 + 1e-9)
+    judged = d2 > 10 * np.max(floors, axis=0)
+    assert judged[5:].all(), (d2, np.max(floors, axis=0))
+    assert np.all(d2[judged] <= d1[judged] / 3), (d1[judged] / d2[judged])
     assert np.max(d2) < 1e-4
 
 
