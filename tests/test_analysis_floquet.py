@@ -169,18 +169,27 @@ def blade() -> LinearSystem:
     return build.linear_system(config.load("blade_articulated"), 6.0)
 
 
-def test_stiff_blade_is_refused_before_integrating(blade: LinearSystem) -> None:
+def test_stiff_blade_is_refused_before_integrating(blade: LinearSystem, monkeypatch) -> None:
     """The audit's case: one articulated blade on a fixed hub at 6 Hz (388 states, axial modes near
     1.2e6 rad/s) needs ~389,000 steps, hours; it is refused at once, naming the steps, the stiff mode and
-    the frozen analysis (exact there: only blade DOFs)."""
-    import time
-
+    the frozen analysis (exact there: only blade DOFs). "At once" is checked by what runs, not by the clock
+    (a wall-clock bound judges the machine's load): no periodic system is set up, no step is taken."""
     steps, seconds, rho = floquet.cost(blade)
     assert steps > 300_000 and rho > 1e6 and seconds > 3600
-    start = time.perf_counter()
+    calls = []
+
+    def forbidden(name):
+        def record(*args, **kwargs):
+            calls.append(name)
+            raise AssertionError(f"{name} called: the refusal came after integrating began")
+        return record
+
+    monkeypatch.setattr(floquet, "monodromy", forbidden("monodromy"))
+    monkeypatch.setattr(floquet, "magnus6_step", forbidden("magnus6_step"))
+    monkeypatch.setattr(floquet.PeriodicSystem, "from_system", forbidden("PeriodicSystem.from_system"))
     with pytest.raises(NotApplicable, match=rf"{steps:,} Magnus steps per revolution.*rad/s.*use frozen$"):
         analyse(blade, "floquet")
-    assert time.perf_counter() - start < 5.0
+    assert calls == []
 
 
 def test_budget_override_and_frozen_exact_for_the_blade(blade: LinearSystem) -> None:

@@ -15,7 +15,7 @@ import os
 import signal
 import subprocess
 import sys
-import time
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -58,10 +58,23 @@ def chain(cfg: config.ModelConfig, speed_hz: float) -> LinearSystem:
     )
 
 
-def slow_chain(cfg: config.ModelConfig, speed_hz: float) -> LinearSystem:
-    """``chain`` that takes 0.25 s per build (for the kill-and-resume test)."""
-    time.sleep(0.25)
+GATE: Path | None = None
+"""Set (to a cache directory) in the kill-and-resume test's child process only: see :func:`gated_chain`."""
+GATE_AT = 4
+
+
+def gated_chain(cfg: config.ModelConfig, speed_hz: float) -> LinearSystem:
+    """``chain``; with GATE set, a build that finds GATE_AT results cached there says so on stdout and waits
+    to be killed (the kill-and-resume test, synchronised by the cache's state instead of by sleeps)."""
+    if GATE is not None and len(_cached(GATE)) >= GATE_AT:
+        print("gated", flush=True)
+        threading.Event().wait()
     return chain(cfg, speed_hz)
+
+
+def _cached(cache_dir: Path) -> list[Path]:
+    """The results in a cache directory (not a result being written: those are hidden ``.KEY.PID.tmp.npz``)."""
+    return [p for p in cache_dir.glob("*.npz") if not p.name.startswith(".")]
 
 
 def cubic_chain(cfg: config.ModelConfig, speed_hz: float) -> LinearSystem:
@@ -188,32 +201,43 @@ def test_cache_reuses_only_identical_configuration(cfg, tmp_path):
 
 KILL_SCRIPT = """
 import sys
+from pathlib import Path
 sys.path.insert(0, {tests!r})
 from h9 import config
 from h9.sweep import campbell, parse_speeds
-from test_sweep_chain import slow_chain
+import test_sweep_chain
+test_sweep_chain.GATE = Path({cache!r})
 cfg = config.load({model!r}).replace(**{{"rotor.pitch_deg": 0.0, "rotor.delta3_deg": 0.0}})
-campbell(cfg, parse_speeds("0:5.5:0.5"), builder=slow_chain, n_modes=3, shortcut=False, refine=0,
-         cache_dir={cache!r}, progress=False)
+campbell(cfg, parse_speeds("0:5.5:0.5"), builder=test_sweep_chain.gated_chain, n_modes=3, shortcut=False,
+         refine=0, cache_dir={cache!r}, progress=False)
 """
 
 
 def test_killed_sweep_resumes_with_only_missing_points(cfg, tmp_path):
-    """SIGKILL a running sweep; the rerun computes exactly the points the cache does not hold."""
+    """SIGKILL a running sweep; the rerun computes exactly the points the cache does not hold.
+
+    The child stops itself once GATE_AT of its 12 points are cached (gated_chain) and says so; only then is
+    it killed, so the cache holds exactly GATE_AT results whatever the machine's load (no sleeps, no clock)."""
     cache_dir = tmp_path / "cache"
     script = KILL_SCRIPT.format(tests=str(Path(__file__).parent), model=str(MODEL), cache=str(cache_dir))
-    proc = subprocess.Popen([sys.executable, "-c", script])
-    deadline = time.time() + 60
-    while time.time() < deadline and len(list(cache_dir.glob("*.npz"))) < 4:
-        time.sleep(0.05)
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    done = len(list(cache_dir.glob("*.npz")))
-    assert 4 <= done < 12, done
-    fan = campbell(cfg, parse_speeds("0:5.5:0.5"), builder=slow_chain, n_modes=3, shortcut=False, refine=0,
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    try:
+        for line in proc.stdout:  # blocks until the child says it is at the gate, or ends
+            if line.strip() == "gated":
+                break
+        else:
+            pytest.fail(f"the sweep ended (exit {proc.wait()}) before {GATE_AT} points were cached")
+    finally:
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        proc.stdout.close()
+    assert proc.returncode == -signal.SIGKILL
+    assert len(_cached(cache_dir)) == GATE_AT
+    fan = campbell(cfg, parse_speeds("0:5.5:0.5"), builder=gated_chain, n_modes=3, shortcut=False, refine=0,
                    cache_dir=cache_dir, progress=False)
-    assert fan.meta["points"]["cached"] == done
-    assert fan.meta["points"]["computed"] == 12 - done
+    assert fan.meta["points"]["cached"] == GATE_AT
+    assert fan.meta["points"]["computed"] == 12 - GATE_AT
+    assert len(_cached(cache_dir)) == 12
     fresh = campbell(cfg, parse_speeds("0:5.5:0.5"), builder=chain, n_modes=3, shortcut=False, refine=0,
                      progress=False)
     np.testing.assert_allclose(fan.cases[0].values("frequency_hz"), fresh.cases[0].values("frequency_hz"),
