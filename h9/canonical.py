@@ -119,6 +119,22 @@ def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray)
     return (np.abs(lam) < ZERO_RAD_S) | (np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise)
 
 
+def frequency_order(lam: np.ndarray) -> np.ndarray:
+    """Indices that sort ``lam`` by frequency |Im lambda|, then |lambda|; equal frequencies (to
+    CLUSTER_RTOL and the low-mode floor, as :func:`degenerate_runs`) by the real part, most damped
+    first (a +-Re pair of the exact H9 has frequencies equal to 1e-10, so round-off ordered it)."""
+    order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
+    f = np.abs(lam.imag[order])
+    size = np.maximum(f, LOW_RAD_S)
+    tol = CLUSTER_RTOL * size + LOW_RAD_S**2 / size
+    out = order.copy()
+    for i, j in runs(len(order), lambda a, b: f[b] - f[a] <= tol[a]):
+        if j - i > 1:
+            block = order[i:j]
+            out[i:j] = block[np.argsort(lam.real[block], kind="stable")]
+    return out
+
+
 def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``lam`` and ``vec`` (sorted by frequency) with every degenerate cluster in its canonical basis
     (module docstring) and one eigenvalue, the cluster's mean."""

@@ -270,7 +270,7 @@ def from_eigenpairs(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray, n_modes
     that the cut would split (which members fall below it would be round-off).
     """
     lam, vec = _one_per_pair(lam, vec, sys.M, sys.K)
-    order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
+    order = canonical.frequency_order(lam)
     lam, vec = canonical.canonical_basis(sys, lam[order], vec[:, order])
     if n_modes is not None and n_modes < len(lam):
         cut = next(j for i, j in canonical.degenerate_runs(lam) if j >= n_modes)

@@ -9,6 +9,7 @@ from threadpoolctl import threadpool_limits
 
 from h9 import config, modes
 from h9.build import linear_system
+from h9.linear import perturbation_rtol
 from h9.sweep.points import SpeedPolynomial, default_builder
 
 N_MODES = 34  # what a 30-mode fan asks for (guard modes included)
@@ -25,7 +26,10 @@ def blade_poly() -> SpeedPolynomial:
 def test_lowest_matches_dense(blade_poly: SpeedPolynomial, speed_hz: float) -> None:
     system = blade_poly.at(speed_hz)
     with threadpool_limits(1, user_api="blas"):
-        assert modes.eigen_lowest(system, N_MODES) is not None  # the fast route is taken
+        taken = modes.eigen_lowest(system, N_MODES) is not None
+        # the fast route is taken; at rest a free hinge leaves K singular, and the round-off switch may make
+        # it slightly indefinite, which the route must refuse (solve then falls back to dense)
+        assert taken or (speed_hz == 0.0 and perturbation_rtol() > 0)
         fast = modes.solve(system, N_MODES)
         dense = modes.solve(system, N_MODES, method="dense")
     assert fast.labels == dense.labels

@@ -14,7 +14,7 @@ import pytest
 from h9 import canonical, config
 from h9.analysis import analyse
 from h9.build import linear_system
-from h9.linear import LinearSystem
+from h9.linear import LinearSystem, perturbation_rtol
 from h9.modes import mac, solve
 from h9.sweep import campbell, parse_speeds
 
@@ -45,7 +45,8 @@ def column_mac(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def test_zero_modes_of_the_h9_at_rest_are_its_hinges_in_multiblade_components():
     """At rest the H9's ten free hinges (5 flap, 5 lag) are zero modes: labelled 1.F ... 5.F, 1.L ...
     5.L, each flap and lag set in the order collective, cos 1, sin 1, cos 2, sin 2 (checked on blade
-    1: collective and cosine components move it, sine components at azimuth 0 do not), and the same
+    1: collective and cosine components move it, sine components at azimuth 0 do not, to 1e-3 of the
+    largest component: the free-hinge space mixes with the free-body modes at 1e-5 under 1e-13), and the same
     shapes (MAC > 1 - 1e-6) from perturbed matrices, although the solver then returns other vectors."""
     system = linear_system(config.load("h9"), 0.0)
     md, pert = solve(system, 20), solve(perturbed(system), 20)
@@ -55,7 +56,7 @@ def test_zero_modes_of_the_h9_at_rest_are_its_hinges_in_multiblade_components():
     assert np.all(column_mac(md.shapes[:, :10], pert.shapes[:, :10]) > 1 - 1e-6)
     for hinge, modes in (("b1.flap_hinge", range(5)), ("b1.lag_hinge", range(5, 10))):
         i = system.index(hinge)
-        moves = [abs(md.shapes[i, k]) > 1e-6 * np.max(np.abs(md.shapes[:, k])) for k in modes]
+        moves = [abs(md.shapes[i, k]) > 1e-3 * np.max(np.abs(md.shapes[:, k])) for k in modes]
         assert moves == [True, True, False, True, False]
 
 
@@ -111,13 +112,18 @@ def test_h9_fan_from_perturbed_matrices_has_the_same_rows_tracks_and_labels():
         if f > 1.0:
             assert g == pytest.approx(f, rel=1e-7), key
         elif f > 0:
-            assert g == pytest.approx(f, rel=max(1e-7, DELTA * 1e8 / (2 * (2 * np.pi * f) ** 2))), key
+            delta = DELTA + 2 * perturbation_rtol()  # the test switch perturbs both fans on top
+            assert g == pytest.approx(f, rel=max(1e-7, delta * 1e8 / (2 * (2 * np.pi * f) ** 2))), key
 
 
 @pytest.mark.slow
 def test_the_main_job_reproduces_the_committed_fan():
     """Issue 12: the README's main job (FEM H9, 0-8 Hz at 0.1 Hz, 60 modes) gives the committed
-    results/fan/campbell.csv: the same rows and labels, frequencies within 1e-6 above 0.5 Hz."""
+    results/fan/campbell.csv: the same rows and labels, frequencies within 1e-6 above 0.5 Hz. Not
+    under the round-off switch: it compares with a file computed without it (the perturbed-fan test
+    above is the switch's check)."""
+    if perturbation_rtol():
+        pytest.skip("compares with the unperturbed committed fan; see the perturbed-fan test")
     with (ROOT / "results" / "fan" / "campbell.csv").open() as fh:
         committed = {(float(r["speed_hz"]), r["track"]): r for r in csv.DictReader(fh)}
     fan = campbell(config.load(ROOT / "models" / "h9.toml"), parse_speeds("0:8:0.1"), n_modes=60, jobs=2,

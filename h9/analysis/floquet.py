@@ -141,8 +141,9 @@ def _coordinates(system: LinearSystem, frame: Frame, psi: np.ndarray) -> list[np
     return out
 
 
-def _clusters(mu: np.ndarray, tol: float = 1e-9) -> list[np.ndarray]:
-    """Index groups of (numerically) equal multipliers, |mu_i - mu_j| <= tol |mu_i|."""
+def _clusters(mu: np.ndarray, tol: float = 1e-7) -> list[np.ndarray]:
+    """Index groups of (numerically) equal multipliers, |mu_i - mu_j| <= tol |mu_i| (1e-9 split the
+    five-blade groups of the reduced H9 under a 1e-13 perturbation of M, D, K)."""
     left = list(np.argsort(mu.real))
     out = []
     while left:

@@ -14,6 +14,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from h9.analysis.errors import NotApplicable
+from h9.canonical import NULL_DELTA
 from h9.linear import FAMILIES, Dofs, LinearSystem
 from h9.modes import solve
 
@@ -44,6 +45,16 @@ def blade_modes(system: LinearSystem, n_modes: int) -> tuple[np.ndarray, np.ndar
     return idx, phi, tuple(families)
 
 
+def projected(B: np.ndarray, A: np.ndarray) -> np.ndarray:
+    """B^T A B with the entries that are round-off of the product set to 0: at most NULL_DELTA times
+    (|B|^T |A| |B|)_ij (the hinge modes of a blade at rest give K entries of 1e-10 that are only that,
+    and the zero-mode test of the reduced system, :func:`h9.canonical.null_columns`, cannot see it)."""
+    out = B.T @ A @ B
+    absB = np.abs(B)
+    out[np.abs(out) <= NULL_DELTA * (absB.T @ np.abs(A) @ absB)] = 0.0
+    return out
+
+
 def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
     """The system on its fixed-frame DOFs plus the basis of ``n_blade_modes`` complex modes per blade
     (up to twice as many real coordinates, labels ``b{k}.m{j}``). ``meta["reduction_basis"]`` maps
@@ -72,7 +83,7 @@ def reduce(system: LinearSystem, n_blade_modes: int) -> LinearSystem:
     def project(s: LinearSystem) -> LinearSystem:
         B = basis
         return LinearSystem(
-            M=B.T @ s.M @ B, D=B.T @ s.D @ B, K=B.T @ s.K @ B, dofs=dofs, omega_rad_s=s.omega_rad_s,
+            M=projected(B, s.M), D=projected(B, s.D), K=projected(B, s.K), dofs=dofs, omega_rad_s=s.omega_rad_s,
             blade_azimuths_rad=s.blade_azimuths_rad,
             meta={**s.meta, "reduced_blade_modes": r, "full_n_dof": s.n_dof, "reduction_basis": B},
             at_azimuth=None if s.at_azimuth is None else (lambda psi: project(s.at_azimuth(psi))),
