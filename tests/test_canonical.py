@@ -93,26 +93,24 @@ def rows_by_key(fan) -> dict[tuple[float, str], dict]:
 @pytest.mark.slow
 def test_h9_fan_from_perturbed_matrices_has_the_same_rows_tracks_and_labels():
     """Issue 12: the H9 fan 0-8 Hz at 0.5 Hz (60 modes) from matrices perturbed by 1e-13 has the same
-    rows, tracks and labels, and the same frequencies within 1e-7 (relative) above 1 Hz.
+    rows, tracks and labels, and the same frequencies within 1e-7 (relative) from about 1 Hz up.
 
-    Below 1 Hz the frequencies themselves move more than that, in proportion to the perturbation (a
-    physical sensitivity, not round-off of the analysis): measured 1.9e-7 at 0.52 Hz (the cyclic
-    flap-hinge mode at 0.5 Hz; 1.9e-8 for delta = 1e-14), 2.4e-5 for the free-body modes at 0.01 Hz.
-    Both fit a change of lambda^2 of about delta omega_s^2 with omega_s = 1e4 rad/s, the stiffest
-    modes' scale (4e-6 and 2e-7 rad^2/s^2 measured): below 1 Hz a frequency is held to that, relative
-    delta omega_s^2 / (2 (2 pi f)^2), if it is larger than 1e-7."""
+    The low modes themselves move more than that, in proportion to the perturbation (a physical
+    sensitivity, not round-off of the analysis): measured 1.9e-7 at 0.52 Hz (the cyclic flap-hinge
+    mode at 0.5 Hz; 1.9e-8 for delta = 1e-14), 2.4e-5 for the free-body modes at 0.01 Hz. Both fit a
+    change of lambda^2 of about delta omega_s^2 with omega_s = 1e4 rad/s, the stiffest modes' scale
+    (4e-6 and 2e-7 rad^2/s^2 measured): a frequency is held to that, relative delta omega_s^2 /
+    (2 (2 pi f)^2), where it is larger than 1e-7 (below 1.1 Hz for delta = 1e-13)."""
     cfg = config.load("h9")
     speeds = parse_speeds("0:8:0.5")
     base = rows_by_key(campbell(cfg, speeds, n_modes=60, jobs=2, progress=False))
     pert = rows_by_key(campbell(cfg, speeds, n_modes=60, jobs=2, progress=False, builder=perturbed_fem))
     assert base.keys() == pert.keys()
     assert [r["label"] for r in base.values()] == [pert[k]["label"] for k in base]
+    delta = DELTA + 2 * perturbation_rtol()  # the test switch perturbs both fans on top
     for key, row in base.items():
         f, g = row["frequency_hz"], pert[key]["frequency_hz"]
-        if f > 1.0:
-            assert g == pytest.approx(f, rel=1e-7), key
-        elif f > 0:
-            delta = DELTA + 2 * perturbation_rtol()  # the test switch perturbs both fans on top
+        if f > 0:
             assert g == pytest.approx(f, rel=max(1e-7, delta * 1e8 / (2 * (2 * np.pi * f) ** 2))), key
 
 
