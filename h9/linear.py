@@ -168,8 +168,12 @@ class LinearSystem:
             raise KeyError(f"no DOF labelled {label!r}") from None
 
     def with_matrices(self, M: np.ndarray, D: np.ndarray, K: np.ndarray, **changes: Any) -> LinearSystem:
-        """Copy with new matrices (same DOFs)."""
-        return replace(self, M=M, D=D, K=K, **changes)
+        """Copy with new matrices (same DOFs) and ``changes`` to other fields.
+
+        ``at_azimuth`` is dropped (None) unless ``changes`` gives one: the old one would rebuild the model
+        without the new matrices. Without it Floquet refuses the copy (NotApplicable) and MBC skips its
+        time-variance check."""
+        return replace(self, M=M, D=D, K=K, **{"at_azimuth": None, **changes})
 
     def state_matrix(self) -> np.ndarray:
         """First-order form x' = A x with x = [q, q']."""

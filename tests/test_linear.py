@@ -85,3 +85,28 @@ def test_round_off_switch_perturbs_every_matrix_by_the_requested_relative_size(m
     derived = one.with_matrices(one.M, one.D, 2.0 * plain.K)
     assert passed_on.M is one.M and passed_on.D is one.D and passed_on.K is one.K
     assert derived.M is one.M and not np.array_equal(derived.K, 2.0 * plain.K)
+
+
+def test_with_matrices_drops_at_azimuth_so_mbc_of_a_changed_system_works():
+    """A copy with more lag damping on every blade is still an MBC system: its exponents are those of the
+    model configured with that damper. The old at_azimuth (the unchanged model) is dropped, so MBC skips
+    its time-variance check and Floquet says it needs at_azimuth; one passed explicitly is kept."""
+    from dataclasses import replace
+
+    from h9.analysis import analyse
+    from h9.analysis.errors import NotApplicable
+
+    cfg = config.load("ground_resonance")
+    system = build.linear_system(cfg, 3.0)
+    D = system.D.copy()
+    lag = [system.index(f"b{k}.lag_hinge") for k in range(1, 6)]
+    D[lag, lag] += 1000.0
+    damped = system.with_matrices(system.M, D, system.K)
+    assert damped.at_azimuth is None and issubclass(NotApplicable, ValueError)  # as the docstrings say
+    with pytest.raises(NotApplicable, match="not time-invariant"):  # the trap: the old at_azimuth kept
+        analyse(replace(damped, at_azimuth=system.at_azimuth), "mbc")
+    rebuilt = build.linear_system(cfg.replace(**{"rigid_blade.lag_damping_nms_rad": 4000.0}), 3.0)
+    np.testing.assert_allclose(analyse(damped, "mbc").eigenvalues, analyse(rebuilt, "mbc").eigenvalues, rtol=1e-10)
+    with pytest.raises(NotApplicable, match="at_azimuth"):
+        analyse(damped, "floquet")
+    assert system.with_matrices(system.M, D, system.K, at_azimuth=rebuilt.at_azimuth).at_azimuth is rebuilt.at_azimuth

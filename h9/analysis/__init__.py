@@ -28,7 +28,9 @@ FRAMES: tuple[str, ...] = ("fixed", "rotating")
 
 def analyse(system: LinearSystem, analysis: Analysis = "frozen", n_modes: int | None = None,
             frame: Frame = "fixed", blade_modes: int | None = None) -> Modes:
-    """Modes of ``system`` by the chosen analysis. Raises ValueError if it does not apply.
+    """Modes of ``system`` by the chosen analysis. Raises NotApplicable (:mod:`h9.analysis.errors`, a
+    subclass of ValueError) if the analysis does not apply to ``system``, ValueError for an unknown
+    ``analysis`` or ``frame``.
 
     ``blade_modes`` = R: analyse the system with every blade reduced to its R lowest hub-fixed modes
     (:func:`h9.analysis.reduction.reduce`); the shapes are returned in ``system``'s own coordinates.

@@ -138,9 +138,12 @@ def mbc_system(system: LinearSystem, check: bool = True) -> LinearSystem:
     """The time-invariant multiblade system of ``system`` (see module docstring).
 
     With ``check`` and a system that has ``at_azimuth``, the transform is repeated at another
-    instant; if the matrices change by more than TIME_VARIANCE_TOL (dissimilar blades, or blades
-    whose coefficients depend on the azimuth in a way MBC cannot remove) a ValueError says so.
-    The measured variance is in ``meta["mbc_time_variance"]`` (NaN if not checked).
+    instant; if the matrices change by more than TIME_VARIANCE_TOL (dissimilar blades, blades
+    whose coefficients depend on the azimuth in a way MBC cannot remove, or an ``at_azimuth`` that
+    does not rebuild this system) it raises NotApplicable (a subclass of ValueError), as it does
+    where the transform cannot be built (:func:`unsuitable`). Without ``at_azimuth`` (e.g. after
+    :meth:`LinearSystem.with_matrices`) the check is skipped. The measured variance is in
+    ``meta["mbc_time_variance"]`` (NaN if not checked).
     """
     Mz, Dz, Kz = _matrices(system)
     variance = float("nan")
@@ -149,7 +152,8 @@ def mbc_system(system: LinearSystem, check: bool = True) -> LinearSystem:
         variance = time_variance(system, system.at_azimuth(psi1 + 0.7 * 2.0 * np.pi / system.n_blades))
         if variance > TIME_VARIANCE_TOL:
             raise NotApplicable(f"the multiblade system is not time-invariant (relative change {variance:.1e}); "
-                             "the blades are not identical: use floquet")
+                                "the blades are not identical (or at_azimuth does not rebuild this system): "
+                                "use floquet")
     labels, harm = _labels(system)
     meta = {**system.meta, "analysis": "mbc", "mbc_harmonic": harm, "mbc_time_variance": variance}
     dofs = dataclasses.replace(system.dofs, labels=labels, blade_index=np.full(system.n_dof, -1))
