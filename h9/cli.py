@@ -122,7 +122,7 @@ def _add_blade_modes(p: argparse.ArgumentParser) -> None:
 def _cmd_modes(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
-    from h9.compare import fixed
+    from h9.compare import fixed, signed
 
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
@@ -146,15 +146,16 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print(json.dumps(doc, indent=1))
     elif args.format == "csv":
         buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=["index", "frequency_hz", "damping_ratio", "label"], lineterminator="\n")
+        w = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
         w.writeheader()
         w.writerows(records)
         print(buf.getvalue(), end="")
     else:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
-        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
+        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12} {'Re lambda [1/s]':>16}")
         for r in records:
-            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12}")
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12} "
+                  f"{signed(r['real_per_s'], 5):>16}")
     return 0
 
 

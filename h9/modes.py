@@ -5,6 +5,7 @@ pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Re
 
 * ``frequency_hz`` = Im(lambda) / 2 pi (damped frequency; 0 for real eigenvalues),
 * ``damping_ratio`` = -Re(lambda) / |lambda| (the paper's "Nat.Dmp."; 0 for a zero eigenvalue),
+* ``real_per_s`` = Re(lambda) in 1/s (growth > 0 or decay rate; for a real eigenvalue its whole size),
 * ``label`` such as ``"1.F"``: the family with the largest share of modal kinetic energy
   (F flap, L lag, T torsion, S axial, R rigid body, U suspension), numbered per family in
   frequency order as the paper does (``label_rule="paper"``); ``"conserved"`` keeps the family counts
@@ -69,10 +70,13 @@ class Modes:
         return len(self.eigenvalues)
 
     def records(self) -> list[dict]:
-        """One dict per mode: index (1-based), frequency_hz, damping_ratio, label."""
+        """One dict per mode: index (1-based), frequency_hz, damping_ratio, label, real_per_s (Re lambda in
+        1/s: the decay (< 0) or growth rate, the only size of a real eigenvalue, whose frequency is 0 and
+        damping ratio +-1)."""
         return [
-            {"index": i + 1, "frequency_hz": float(f), "damping_ratio": float(z), "label": lab}
-            for i, (f, z, lab) in enumerate(zip(self.frequency_hz, self.damping_ratio, self.labels))
+            {"index": i + 1, "frequency_hz": float(f), "damping_ratio": float(z), "label": lab, "real_per_s": float(r)}
+            for i, (f, z, lab, r) in enumerate(zip(self.frequency_hz, self.damping_ratio, self.labels,
+                                                   self.eigenvalues.real))
         ]
 
     def with_labels(self, rule: str) -> Modes:

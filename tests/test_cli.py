@@ -22,7 +22,7 @@ def test_modes_json_contract(capsys):
     assert header == ("blade_articulated", "fem", "frozen", 6.0)
     modes = doc["modes"]
     assert [m["index"] for m in modes] == list(range(1, len(modes) + 1))
-    assert set(modes[0]) == {"index", "frequency_hz", "damping_ratio", "label"}
+    assert list(modes[0]) == ["index", "frequency_hz", "damping_ratio", "label", "real_per_s"]
     f = [m["frequency_hz"] for m in modes]
     assert f == sorted(f)
     assert modes[0]["label"] == "1.L" and modes[0]["frequency_hz"] == pytest.approx(1.8918, abs=5e-4)
@@ -31,9 +31,21 @@ def test_modes_json_contract(capsys):
 def test_modes_csv_and_table_agree(capsys):
     _, csv_out, _ = run(capsys, "modes", "blade_clamped", "--speed", "6", "--n", "4", "--format", "csv")
     lines = csv_out.strip().splitlines()
-    assert lines[0] == "index,frequency_hz,damping_ratio,label" and len(lines) == 5
+    assert lines[0] == "index,frequency_hz,damping_ratio,label,real_per_s" and len(lines) == 5
     _, table, _ = run(capsys, "modes", "blade_clamped", "--speed", "6", "--n", "4")
-    assert "1.L" in table and "3.4146" in table
+    assert "1.L" in table and "3.4146" in table and "Re lambda [1/s]" in table
+
+
+def test_real_eigenvalues_keep_their_size(capsys):
+    """The damped lag hinges of the standing ground-resonance rotor are real eigenvalues (f = 0, zeta = 1):
+    real_per_s keeps their decay rate, -c / I = -3000/980 1/s for the three that do not move the hub."""
+    code, out, _ = run(capsys, "modes", "ground_resonance", "--format", "json")
+    assert code == 0
+    real = [m["real_per_s"] for m in json.loads(out)["modes"] if m["damping_ratio"] == 1.0]
+    assert len(real) == 5 and all(r < -3.0 for r in real)
+    assert sum(abs(r / (-3000.0 / 980.0) - 1) < 1e-9 for r in real) == 3
+    _, table, _ = run(capsys, "modes", "ground_resonance")
+    assert "-3.06122" in table
 
 
 def test_label_rules_on_table4(capsys):
