@@ -167,8 +167,11 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from h9.compare import compare_table
 
+    if args.analysis != "frozen":
+        raise UsageError(f"--analysis {args.analysis}: the paper's tables are frozen-time results, so h9 compare "
+                         f"runs the frozen analysis only (exact modes: h9 modes MODEL --analysis {args.analysis})")
     number = int(args.table.removeprefix("table"))
-    comp = compare_table(number, args.method, args.analysis)
+    comp = compare_table(number, args.method)
     if args.format == "csv":
         rows = comp.rows()
         buf = io.StringIO()
@@ -337,9 +340,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from h9.reference.paper import TABLES
 
-    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%)")
+    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%, summary)")
     p.add_argument("table", choices=[f"table{n}" for n in TABLES])
-    _add_method_analysis(p)
+    p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
+                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+                   help="frozen only (the default): the paper's tables are frozen-time results")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown", help="output (default markdown)")
     p.set_defaults(func=_cmd_compare)
 
