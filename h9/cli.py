@@ -122,7 +122,7 @@ def _add_blade_modes(p: argparse.ArgumentParser) -> None:
 def _cmd_modes(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
-    from h9.compare import fixed
+    from h9.compare import fixed, signed
 
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
@@ -146,15 +146,16 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print(json.dumps(doc, indent=1))
     elif args.format == "csv":
         buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=["index", "frequency_hz", "damping_ratio", "label"], lineterminator="\n")
+        w = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
         w.writeheader()
         w.writerows(records)
         print(buf.getvalue(), end="")
     else:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
-        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
+        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12} {'Re lambda [1/s]':>16}")
         for r in records:
-            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12}")
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12} "
+                  f"{signed(r['real_per_s'], 5):>16}")
     return 0
 
 
@@ -166,8 +167,11 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from h9.compare import compare_table
 
+    if args.analysis != "frozen":
+        raise UsageError(f"--analysis {args.analysis}: the paper's tables are frozen-time results, so h9 compare "
+                         f"runs the frozen analysis only (exact modes: h9 modes MODEL --analysis {args.analysis})")
     number = int(args.table.removeprefix("table"))
-    comp = compare_table(number, args.method, args.analysis)
+    comp = compare_table(number, args.method)
     if args.format == "csv":
         rows = comp.rows()
         buf = io.StringIO()
@@ -336,9 +340,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from h9.reference.paper import TABLES
 
-    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%)")
+    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%, summary)")
     p.add_argument("table", choices=[f"table{n}" for n in TABLES])
-    _add_method_analysis(p)
+    p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
+                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+                   help="frozen only (the default): the paper's tables are frozen-time results")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown", help="output (default markdown)")
     p.set_defaults(func=_cmd_compare)
 
