@@ -1,7 +1,8 @@
 """The ``h9`` command line: ``h9 modes | compare | campbell | mode-shape | flap``.
 
 Every subcommand is a thin layer over the Python API. Bad input (configuration, arguments) prints one
-line ``h9: error: ...`` to stderr and exits with 2.
+line ``h9: error: ...`` to stderr and exits with 2. Implausible input (:class:`h9.config.PlausibilityWarning`)
+prints ``h9: warning: ...`` to stderr and goes into JSON output under ``"warnings"``.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ import json
 import math
 import re
 import sys
+import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -38,6 +41,33 @@ MAX_FRAMES = 360
 
 class UsageError(Exception):
     """Bad command-line input; reported as one line, exit code 2."""
+
+
+_WARNINGS: list[str] = []
+"""The plausibility warnings of the running command, in order, each once (:func:`main` resets them)."""
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """``warnings.showwarning`` of the CLI: plausibility warnings once each as ``h9: warning: ...`` on stderr."""
+    if not issubclass(category, config.PlausibilityWarning):
+        _default_show_warning(message, category, filename, lineno, file, line)
+    elif str(message) not in _WARNINGS:
+        _WARNINGS.append(str(message))
+        print(f"h9: warning: {message}", file=sys.stderr)
+
+
+_default_show_warning = warnings.showwarning
+
+
+def with_warnings(doc: dict[str, Any]) -> dict[str, Any]:
+    """A JSON document with the command's warnings so far added under ``"warnings"``."""
+    return {**doc, "warnings": list(_WARNINGS)}
+
+
+def _step(text: str, start: float) -> None:
+    """One progress line ``text [T s]`` on stderr (for log files: long steps are not silent)."""
+    print(f"{text} [{time.perf_counter() - start:.1f} s]", file=sys.stderr, flush=True)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -130,6 +160,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         raise UsageError(f"--frame {args.frame}: only with --analysis mbc or floquet (the frozen analysis has "
                          "one frame: blades relative to the hub, fuselage and suspension inertial)")
     cfg = config.load(args.model, config.parse_overrides(args.set))
+    config.check_speeds(cfg, [args.speed])  # plausibility (issue 13): error or h9: warning
     system = linear_system(cfg, args.speed, args.method)
     if args.blade_modes is not None:
         from h9.analysis.reduction import reduce
@@ -143,7 +174,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
                "speed_hz": args.speed, "modes": records}
-        print(json.dumps(doc, indent=1))
+        print(json.dumps(with_warnings(doc), indent=1))
     elif args.format == "csv":
         buf = io.StringIO()
         w = csv.DictWriter(buf, fieldnames=["index", "frequency_hz", "damping_ratio", "label"], lineterminator="\n")
@@ -232,6 +263,8 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
                                                                "labels": args.labels}
         for case in cases:  # validate every combination before the sweep starts
             cfg.replace(**case.overrides)
+    for case in cases:  # plausibility (issue 13): error or h9: warning
+        config.check_speeds(cfg.replace(**case.overrides), speeds, "--speeds", case.overrides)
     n_modes = args.n or opts.pop("n_modes", None) or (60 if cfg.kind == "helicopter" else 30)
     opts.pop("n_modes", None)
     out = _out_dir(args.out)
@@ -245,6 +278,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     finally:
         if scheduler is not None:
             scheduler.close()
+    fan.meta["warnings"] = with_warnings({})["warnings"]  # plausibility (issue 13) into campbell.json
     paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
     p = fan.meta["points"]
     print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
@@ -297,16 +331,22 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.geometry import drawable
 
     out = _out_dir(args.out)
+    start = time.perf_counter()
     cfg = config.load(args.model, config.parse_overrides(args.set))
+    config.check_speeds(cfg, [args.speed])
+    _step(f"mode-shape: building {cfg.name} ({args.method}, {args.speed:g} Hz)", start)
     system = linear_system(cfg, args.speed, args.method)
     if not drawable(system):
         raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")
     n_modes = args.mode + 4 if system.n_dof > 600 else None
+    _step(f"mode-shape: analysing {system.n_dof} DOFs ({args.analysis})", start)
     modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
     if args.mode > len(modes):
         raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
+    _step(f"mode-shape: drawing mode {args.mode} (PNG, GIF of {args.frames} frames, GLB)", start)
     for path in mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames):
         print(path)
+    _step("mode-shape: done", start)
     return 0
 
 
@@ -396,11 +436,14 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``h9`` console script; returns the exit code."""
     parser = build_parser()
+    _WARNINGS.clear()
     try:
         args, extra = parser.parse_known_args(argv)
         if extra:  # argparse would name the top-level parser ("h9"), not the subcommand
             raise UsageError(f"h9 {args.command}: unrecognized arguments: {' '.join(extra)}")
-        with threadpool_limits(1, user_api="blas"):  # small dense problems; processes parallelise sweeps
+        with threadpool_limits(1, user_api="blas"), warnings.catch_warnings():  # BLAS: processes parallelise
+            warnings.simplefilter("always", config.PlausibilityWarning)  # once each per command: _show_warning
+            warnings.showwarning = _show_warning
             return args.func(args)
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)

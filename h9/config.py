@@ -15,21 +15,39 @@ import math
 import tomllib
 import types
 import typing
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 
+class PlausibilityWarning(UserWarning):
+    """Input that is possible but probably a unit mistake (radians for degrees, rad/s for Hz).
+
+    Its text is one line like a :class:`ConfigError`'s (``FILE: KEY: ...``); the CLI prints it on stderr
+    and adds it to JSON output under ``"warnings"``.
+    """
+
+
 class ConfigError(ValueError):
     """Bad model input. ``str(err)`` is one line: ``FILE: KEY: what is wrong``."""
 
-    def __init__(self, message: str, *, file: str | Path | None = None, key: str | None = None):
+    def __init__(self, message: str, *, file: str | Path | None = None, key: str | None = None,
+                 via_set: bool = False):
         self.file = str(file) if file is not None else None
         self.key = key
         self.detail = message
-        where = ": ".join(p for p in (self.file, key) if p)
-        super().__init__(f"{where}: {message}" if where else message)
+        super().__init__(located(message, self.file, key, via_set))
+
+
+def located(message: str, file: str | None, key: str | None, via_set: bool = False) -> str:
+    """``FILE: KEY: message``, or ``--set KEY on FILE: message`` for a key given with ``--set``."""
+    if via_set and key:
+        where = f"--set {key}" + (f" on {file}" if file else "")
+    else:
+        where = ": ".join(p for p in (file, key) if p)
+    return f"{where}: {message}" if where else message
 
 
 def _check(kind: str, **extra: Any) -> dict[str, Any]:
@@ -250,6 +268,14 @@ class FuselageConfig:
     inertia_kg_m2: Vec3 = _positive(doc="about the fuselage CG along the basic axes")
     free_body_translation_hz: Vec3 = _positive((0.01, 0.02, 0.03), doc="tiny springs at the total CG")
     free_body_rotation_hz: Vec3 = _positive((0.04, 0.05, 0.06), doc="about the principal axes")
+
+    def validate(self, file: str | None) -> None:
+        """The diagonal of any inertia tensor obeys I_a + I_b >= I_c (I_x + I_y - I_z = 2 sum m z^2 >= 0)."""
+        for k in range(3):
+            a, b, c = (self.inertia_kg_m2[(k + j) % 3] for j in (1, 2, 0))
+            if a + b < c * (1 - 1e-12):
+                raise ConfigError(f"no mass distribution has these inertias: {a:g} + {b:g} < {c:g} (each must "
+                                  "be at most the sum of the other two)", file=file, key="fuselage.inertia_kg_m2")
 
 
 @dataclass(frozen=True)
@@ -517,9 +543,98 @@ def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConf
         raise ConfigError(f"TOML syntax error: {err}", file=path) from None
     except UnicodeDecodeError as err:
         raise ConfigError(f"not a text file: {err}", file=path) from None
-    if overrides:
-        data = _merge_overrides(data, overrides, str(path))
-    return from_dict(data, source=str(path))
+    try:
+        cfg = from_dict(_merge_overrides(data, overrides, str(path)) if overrides else data, source=str(path))
+    except ConfigError as err:  # a key given with --set is reported as such
+        key = (err.key or "").split("[")[0]
+        if overrides and key in overrides:
+            raise ConfigError(err.detail, file=path, key=err.key, via_set=True) from None
+        raise
+    for message in implausible(cfg, overrides or {}):
+        warnings.warn(message, PlausibilityWarning, stacklevel=2)
+    return cfg
+
+
+SPEED_OF_SOUND_M_S = 343.0
+"""Air at 20 °C (m/s)."""
+
+MAX_TIP_MACH = 2.0
+"""Tip Mach number 2 pi n R / 343 m/s above which a rotor speed draws a "did you give rad/s?" warning. Real
+rotors stay below Mach 0.7 (about 230 m/s), and the paper's fans go to 8 Hz (Mach 1.17 on the H9). Twice
+the speed of sound leaves room for such fans, and rad/s typed as Hz multiplies the tip speed by 2 pi: any
+real rotor (tip speed > 110 m/s) then lands above it."""
+
+MAX_CENTRIFUGAL_STRAIN = 0.1
+"""Largest centrifugal strain rho (2 pi n R)^2 / (2 E) of a blade (the tip stress over E). Metals and
+composites stay elastic to about 0.02 (the H9 at 8 Hz: 0.003); at 1.23 the uniform blade's extension mode
+diverges (every mode printed at 0 Hz). Above this the data or the speed are physically impossible."""
+
+MIN_MODULUS_PA = 1e8
+"""Young's or shear modulus (Pa) below which a warning asks "did you give GPa?" (rubber is 0.01-0.1 GPa,
+structural plastics 1-3 GPa, aluminium 72 GPa)."""
+
+RADIAN_LIKE_DEG = 1.6
+"""A non-zero angle in degrees smaller than this in magnitude (about pi/2) looks like radians."""
+
+
+def implausible(cfg: ModelConfig, overrides: dict[str, Any] | None = None) -> list[str]:
+    """Warnings (one line each, ``FILE: KEY: ...`` or ``--set KEY on FILE: ...``) for values that are
+    possible but probably a unit slip: angles in radians, moduli in GPa."""
+    out = []
+
+    def note(key: str, message: str) -> None:
+        out.append(located(message, cfg.source, key, via_set=key in (overrides or {})))
+
+    for name in ("pitch_deg", "delta3_deg"):
+        deg = getattr(cfg.rotor, name)
+        if 0 < abs(deg) < RADIAN_LIKE_DEG:
+            note(f"rotor.{name}", f"{deg:g} deg looks like radians ({deg:g} rad = {math.degrees(deg):.1f} deg); "
+                                  "the key is in degrees")
+    if cfg.blade is not None:
+        for name in ("youngs_modulus_pa", "shear_modulus_pa"):
+            pa = getattr(cfg.blade, name)
+            if pa < MIN_MODULUS_PA:
+                note(f"blade.{name}", f"{pa:g} Pa is softer than any structural material (aluminium 7.2e10 "
+                                      "Pa): did you give GPa?")
+    return out
+
+
+def tip_radius_m(cfg: ModelConfig) -> float:
+    """Rotor radius R (m): the elastic blade's length, or for a rigid blade e + 2 S / m (exact when uniform)."""
+    if cfg.blade is not None:
+        return cfg.blade.length_m
+    b = cfg.rigid_blade
+    assert b is not None  # a validated model has one of the two
+    return b.hinge_offset_m + 2.0 * b.first_moment_kg_m / b.mass_kg
+
+
+def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--speed",
+                 overrides: dict[str, Any] | None = None) -> None:
+    """Raise a :class:`ConfigError` for a rotor speed (Hz) the blade cannot carry (centrifugal strain above
+    :data:`MAX_CENTRIFUGAL_STRAIN`); warn (:class:`PlausibilityWarning`) for a tip speed above
+    :data:`MAX_TIP_MACH` ("did you give rad/s?"). ``flag`` names the speeds' origin in the messages;
+    ``overrides`` (a sweep case's ``--set`` values) are checked by :func:`implausible` too."""
+    for message in implausible(cfg, overrides):
+        if overrides and message.startswith("--set "):
+            warnings.warn(message, PlausibilityWarning, stacklevel=2)
+    if len(speeds_hz) == 0:
+        return
+    n = float(max(speeds_hz))
+    radius = tip_radius_m(cfg)
+    tip = 2.0 * math.pi * n * radius
+    b = cfg.blade
+    if b is not None:
+        strain = b.density_kg_m3 * tip**2 / (2.0 * b.youngs_modulus_pa)
+        if strain > MAX_CENTRIFUGAL_STRAIN:
+            raise ConfigError(f"cannot turn at {flag} {n:g} Hz: centrifugal strain rho (2 pi n R)^2 / (2 E) = "
+                              f"{strain:.3g} (R = {radius:g} m, E = {b.youngs_modulus_pa:g} Pa, rho = "
+                              f"{b.density_kg_m3:g} kg/m^3); above {MAX_CENTRIFUGAL_STRAIN:g} no material is "
+                              "elastic: check the units", file=cfg.source, key="blade")
+    mach = tip / SPEED_OF_SOUND_M_S
+    if mach > MAX_TIP_MACH:
+        warnings.warn(f"{flag} {n:g} Hz: tip speed 2 pi n R = {tip:.0f} m/s is Mach {mach:.1f} (R = {radius:g} m; "
+                      f"real rotors stay below Mach 1): did you give rad/s? ({n:g} rad/s = "
+                      f"{n / (2.0 * math.pi):.3g} Hz)", PlausibilityWarning, stacklevel=2)
 
 
 def _merge_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str | None) -> dict[str, Any]:

@@ -2,14 +2,18 @@
 
 Points already in the cache are not recomputed; every point that finishes is written to the cache at
 once (by this process, so a remote cluster needs no shared disk), so an interrupted sweep loses at most
-the points that were running. A tqdm progress bar counts finished points on stderr.
+the points that were running. Progress goes to stderr: a tqdm bar on a terminal, otherwise (a log file)
+plain lines such as ``campbell: 20/81 points (25 %), 12 s elapsed, ~36 s left`` (:class:`LineProgress`).
 """
 
 from __future__ import annotations
 
+import sys
+import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from typing import TextIO
 
 from tqdm import tqdm
 
@@ -24,6 +28,37 @@ class RunStats:
     computed: int = 0
     cached: int = 0
     shortcut: int = 0
+
+
+class LineProgress:
+    """Progress as plain lines for a log file: one whenever another 10 % of the points are done or
+    ``every_s`` seconds have passed since the last line, with the elapsed time and an estimate of the rest
+    (from the points computed in this run; cached ones take no time). Nothing in the first ``after_s``
+    seconds: a short sweep prints no lines."""
+
+    def __init__(self, total: int, initial: int = 0, desc: str = "campbell", every_s: float = 30.0,
+                 after_s: float = 5.0, file: TextIO | None = None):
+        self.total, self.done, self.desc, self.every_s, self.after_s = total, initial, desc, every_s, after_s
+        self.file = file if file is not None else sys.stderr
+        self.computed = 0
+        self.start = self.last = time.perf_counter()
+        self.decile = 10 * initial // max(total, 1)
+
+    def update(self, n: int = 1) -> None:
+        """``n`` more points done; print a line if one is due."""
+        self.done += n
+        self.computed += n
+        now = time.perf_counter()
+        decile = 10 * self.done // max(self.total, 1)
+        if now - self.start >= self.after_s and (decile > self.decile or now - self.last >= self.every_s):
+            self.decile, self.last = decile, now
+            elapsed = now - self.start
+            left = elapsed / self.computed * (self.total - self.done)
+            print(f"{self.desc}: {self.done}/{self.total} points ({100 * self.done // max(self.total, 1)} %), "
+                  f"{elapsed:.0f} s elapsed, ~{left:.0f} s left", file=self.file, flush=True)
+
+    def close(self) -> None:
+        """Nothing to clean up (tqdm's interface)."""
 
 
 def run_tasks(
@@ -49,8 +84,12 @@ def run_tasks(
             stats.cached += 1
         else:
             todo.append(i)
-    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), unit="pt", disable=None if progress else True,
-               desc="sweep", leave=False)  # None: shown on a terminal only
+    initial = len(tasks) - len(todo)
+    bar: tqdm | LineProgress
+    if progress and todo and not sys.stderr.isatty():
+        bar = LineProgress(len(tasks), initial)
+    else:
+        bar = tqdm(total=len(tasks), initial=initial, unit="pt", disable=not progress, desc="campbell", leave=False)
     try:
         for i, result in _execute([tasks[i] for i in todo], todo, jobs, scheduler):
             if cache is not None:
