@@ -8,15 +8,17 @@ prints ``h9: warning: ...`` to stderr and goes into JSON output under ``"warning
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import io
 import json
 import math
 import re
 import sys
+import threading
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -65,9 +67,29 @@ def with_warnings(doc: dict[str, Any]) -> dict[str, Any]:
     return {**doc, "warnings": list(_WARNINGS)}
 
 
-def _step(text: str, start: float) -> None:
-    """One progress line ``text [T s]`` on stderr (for log files: long steps are not silent)."""
-    print(f"{text} [{time.perf_counter() - start:.1f} s]", file=sys.stderr, flush=True)
+STEP_NOTE_S = 3.0
+"""A step of a command running longer than this (s) says so on stderr (a log file shows what runs)."""
+
+
+@contextlib.contextmanager
+def _step(text: str, start: float) -> Iterator[None]:
+    """Run a step; if it takes over :data:`STEP_NOTE_S`, print ``text ... [T s]`` then and ``text: done
+    [T s]`` at its end (T since ``start``, s). Fast steps and errors print nothing more than the error."""
+    fired: list[bool] = []
+
+    def note() -> None:
+        fired.append(True)
+        print(f"{text} ... [{time.perf_counter() - start:.0f} s]", file=sys.stderr, flush=True)
+
+    timer = threading.Timer(STEP_NOTE_S, note)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+    if fired:
+        print(f"{text}: done [{time.perf_counter() - start:.0f} s]", file=sys.stderr, flush=True)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -334,19 +356,19 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     cfg = config.load(args.model, config.parse_overrides(args.set))
     config.check_speeds(cfg, [args.speed])
-    _step(f"mode-shape: building {cfg.name} ({args.method}, {args.speed:g} Hz)", start)
-    system = linear_system(cfg, args.speed, args.method)
+    with _step(f"mode-shape: building {cfg.name} ({args.method}, {args.speed:g} Hz)", start):
+        system = linear_system(cfg, args.speed, args.method)
     if not drawable(system):
         raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")
     n_modes = args.mode + 4 if system.n_dof > 600 else None
-    _step(f"mode-shape: analysing {system.n_dof} DOFs ({args.analysis})", start)
-    modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
+    with _step(f"mode-shape: analysing {system.n_dof} DOFs ({args.analysis})", start):
+        modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
     if args.mode > len(modes):
         raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
-    _step(f"mode-shape: drawing mode {args.mode} (PNG, GIF of {args.frames} frames, GLB)", start)
-    for path in mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames):
+    with _step(f"mode-shape: drawing mode {args.mode} (PNG, GIF of {args.frames} frames, GLB)", start):
+        paths = mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames)
+    for path in paths:
         print(path)
-    _step("mode-shape: done", start)
     return 0
 
 

@@ -163,3 +163,24 @@ def test_a_bad_override_in_a_study_case_names_the_study_file_and_case(capsys, tm
 def test_unknown_option_names_the_subcommand(capsys):
     code, _, err = run(capsys, "compare", "table3", "--bogus")
     assert code == 2 and err.strip() == "h9: error: h9 compare: unrecognized arguments: --bogus"
+
+
+def test_warnings_on_stderr_and_in_json(capsys):
+    """Implausible input runs, with one ``h9: warning:`` line each on stderr and the list in the JSON."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "37.7", "--n", "2", "--format", "json",
+                         "--set", "rotor.delta3_deg=-0.52")
+    assert code == 0
+    lines = err.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith("h9: warning: ") for line in lines)
+    warnings = json.loads(out)["warnings"]
+    assert [w in err for w in warnings] == [True, True]
+    assert "looks like radians" in warnings[0] and "did you give rad/s?" in warnings[1]
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--n", "2", "--format", "json")
+    assert json.loads(out)["warnings"] == [] and err == ""
+
+
+def test_a_blade_that_cannot_turn_is_an_error(capsys):
+    """`blade.length_m=8000` printed every mode at 0.0000 Hz, damping 1; now one line, exit 2."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--set", "blade.length_m=8000")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "blade_articulated.toml: blade: cannot turn at --speed 6 Hz: centrifugal strain" in err

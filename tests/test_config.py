@@ -140,7 +140,7 @@ def test_bad_choice_and_bad_override(tmp_path):
     expect_error(tmp_path, GOOD_BLADE, "suspension.factor", "no [suspension] section", {"suspension.factor": 10})
     with pytest.raises(config.ConfigError, match="must be one of 'orthotropic', 'isotropic'"):
         config.load("h9", {"suspension.kind": "isotropc"})
-    with pytest.raises(config.ConfigError, match="rotor.pitch_deg: must be finite"):
+    with pytest.raises(config.ConfigError, match="^--set rotor.pitch_deg on .*h9.toml: must be finite"):
         config.load("h9", {"rotor.pitch_deg": math.nan})
 
 
@@ -217,10 +217,11 @@ def test_counts_at_their_bounds_load():
 def test_cli_too_few_elements_or_too_many_blades_exits_2(capsys):
     assert main(["modes", "blade_articulated", "--set", "blade.n_elements=3"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and "blade.n_elements: must be at least 4" in err and "blade_articulated.toml" in err
+    assert "\n" not in err and "--set blade.n_elements on " in err
+    assert "blade_articulated.toml: must be at least 4" in err
     assert main(["modes", "h9", "--set", "rotor.n_blades=1000"]) == 2  # was a 280 GiB allocation
     err = capsys.readouterr().err.strip()
-    assert "\n" not in err and "rotor.n_blades: must be at most 12" in err and "h9.toml" in err
+    assert "\n" not in err and "--set rotor.n_blades on " in err and "h9.toml: must be at most 12" in err
 
 
 def test_a_list_argument_expanding_to_too_many_values_is_refused_at_once():
@@ -252,3 +253,58 @@ def test_near_coincident_hinges_are_refused():
     with pytest.raises(config.ConfigError, match="shorter than 1e-05 of the blade length"):
         config.load("blade_articulated", {"blade.lag_hinge_m": 0.2500001})
     assert config.load("blade_articulated", {"blade.lag_hinge_m": 0.26}).blade.lag_hinge_m == 0.26
+
+
+def test_a_bad_set_key_is_reported_as_set_not_as_the_file(capsys):
+    """`--set blade.lag_damping_nms_rad=3` was "h9.toml: blade.lag_damping_nms_rad: unknown key"."""
+    with pytest.raises(config.ConfigError) as err:
+        config.load("h9", {"blade.lag_damping_nms_rad": 3})
+    assert str(err.value).startswith("--set blade.lag_damping_nms_rad on ") and "unknown key" in str(err.value)
+    assert main(["modes", "h9", "--set", "blade.lag_damping_nms_rad=3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("h9: error: --set blade.lag_damping_nms_rad on ") and "\n" not in err
+
+
+def test_fuselage_inertias_obey_the_triangle_inequality(tmp_path):
+    """No mass distribution has I_x + I_y < I_z; Table 1's 7200 / 36000 / 36000 is valid (equality)."""
+    assert config.load("h9").fuselage.inertia_kg_m2 == (7200.0, 36000.0, 36000.0)
+    with pytest.raises(config.ConfigError, match=r"^--set fuselage.inertia_kg_m2 on .*7200 \+ 36000 < 80000"):
+        config.load("h9", {"fuselage.inertia_kg_m2": [7200, 36000, 80000]})
+    text = (Path(config.BUNDLED_MODELS) / "h9.toml").read_text()
+    p = write(tmp_path, text.replace("[7200.0, 36000.0, 36000.0]", "[80000.0, 7200.0, 36000.0]"))
+    with pytest.raises(config.ConfigError) as err:
+        config.load(p)
+    assert err.value.key == "fuselage.inertia_kg_m2" and str(p) in str(err.value)
+
+
+@pytest.mark.parametrize("name", config.bundled_models())
+def test_bundled_models_and_the_papers_speeds_are_plausible(name, recwarn):
+    """No warning for a bundled model, nor for the fans' speeds up to 8 Hz (the H9's tip: Mach 1.17)."""
+    config.check_speeds(config.load(name), [0.0, 6.0, 8.0])
+    assert not [w for w in recwarn if issubclass(w.category, config.PlausibilityWarning)]
+
+
+@pytest.mark.parametrize("key,value,fragment", [
+    ("rotor.delta3_deg", -0.52, "-0.52 deg looks like radians (-0.52 rad = -29.8 deg)"),
+    ("rotor.pitch_deg", 0.26, "looks like radians"),
+    ("blade.youngs_modulus_pa", 71.73, "71.73 Pa is softer than any structural material"),
+])
+def test_unit_slips_warn(key, value, fragment):
+    with pytest.warns(config.PlausibilityWarning, match=f"^--set {key} on .*h9.toml: ") as rec:
+        config.load("h9", {key: value})
+    assert fragment in str(rec[0].message)
+
+
+def test_rotor_speeds_rad_s_warns_and_impossible_strain_is_an_error():
+    cfg = config.load("h9")
+    for speed in (37.7, 20.0):  # 6 Hz given in rad/s; 20 Hz is Mach 2.9 on the H9
+        with pytest.warns(config.PlausibilityWarning, match="did you give rad/s"):
+            config.check_speeds(cfg, [0.0, speed], "--speeds")
+    for overrides in ({"blade.length_m": 8000.0}, {"blade.youngs_modulus_pa": 71.73}):
+        bad = cfg.replace(**overrides)
+        config.check_speeds(bad, [0.0])  # at rest nothing stretches
+        with pytest.raises(config.ConfigError, match=r"blade: cannot turn at --speed 6 Hz: centrifugal strain") as err:
+            config.check_speeds(bad, [6.0])
+        assert err.value.key == "blade" and "h9.toml" in str(err.value)
+    with pytest.raises(config.ConfigError, match="centrifugal strain"):
+        config.check_speeds(cfg, [360.0])

@@ -3,10 +3,15 @@
 from __future__ import annotations
 
 import csv
+import functools
+import io
 import json
+import re
 from importlib import resources
 
 from h9.cli import main
+from h9.sweep import executors
+from h9.sweep.executors import LineProgress
 
 
 def test_campbell_cli_writes_outputs_and_resumes(tmp_path, capsys):
@@ -66,6 +71,53 @@ def test_campbell_cli_bad_input_is_one_line_exit_2(tmp_path, capsys):
 def test_mode_shape_cli(tmp_path, capsys):
     assert main(["mode-shape", "blade_articulated", "--speed", "6", "--mode", "3", "--frames", "2",
                  "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out.split()
+    captured = capsys.readouterr()
+    out = captured.out.split()
     assert [p.rsplit(".", 1)[1] for p in out] == ["png", "gif", "glb"]
+    assert captured.err == ""  # no step over STEP_NOTE_S
     assert main(["mode-shape", "blade_articulated", "--mode", "999", "--out", str(tmp_path)]) == 2
+
+
+def test_progress_lines_when_not_a_terminal():
+    """A log file gets one line per 10 % of the points, with elapsed time and estimate; none in the
+    first ``after_s`` seconds."""
+    buf = io.StringIO()
+    bar = LineProgress(20, initial=2, after_s=0.0, file=buf)
+    for _ in range(18):
+        bar.update()
+    lines = buf.getvalue().splitlines()
+    assert len(lines) == 9 and lines[-1].startswith("campbell: 20/20 points (100 %), ")
+    assert re.fullmatch(r"campbell: 4/20 points \(20 %\), \d+ s elapsed, ~\d+ s left", lines[0])
+    buf = io.StringIO()
+    bar = LineProgress(20, after_s=60.0, file=buf)
+    bar.update(20)
+    assert buf.getvalue() == ""
+
+
+def test_campbell_warnings_and_errors_before_the_sweep(tmp_path, monkeypatch, capsys):
+    """A --set case's unit slip is a warning on stderr and in campbell.json; progress is plain lines."""
+    monkeypatch.setattr(executors, "LineProgress", functools.partial(executors.LineProgress, after_s=0.0))
+    assert main(["campbell", "blade_articulated", "--speeds", "0:1:1", "--set", "rotor.delta3_deg=-0.52,-30",
+                 "--out", str(tmp_path), "--no-cache", "--n", "4"]) == 0
+    err = capsys.readouterr().err
+    assert "h9: warning: --set rotor.delta3_deg on " in err and "campbell: 4/4 points (100 %)" in err
+    warnings = json.loads((tmp_path / "campbell.json").read_text())["warnings"]
+    assert len(warnings) == 1 and "-0.52 deg looks like radians" in warnings[0]
+    assert main(["campbell", "h9", "--speeds", "0:400:400", "--out", str(tmp_path), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "blade: cannot turn at --speeds 400 Hz" in err
+
+
+def test_a_long_step_says_so(monkeypatch, capsys):
+    """mode-shape's steps (43 s for the H9's mbc mode 10) print a line when they take long, and one at the end."""
+    import time
+
+    from h9 import cli
+
+    monkeypatch.setattr(cli, "STEP_NOTE_S", 0.05)
+    with cli._step("mode-shape: analysing 1234 DOFs (mbc)", time.perf_counter()):
+        time.sleep(0.5)
+    with cli._step("mode-shape: quick", time.perf_counter()):
+        pass
+    assert re.fullmatch(r"mode-shape: analysing 1234 DOFs \(mbc\) \.\.\. \[0 s\]\n"
+                        r"mode-shape: analysing 1234 DOFs \(mbc\): done \[\d s\]\n", capsys.readouterr().err)
