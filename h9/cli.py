@@ -1,4 +1,4 @@
-"""The ``h9`` command line: ``h9 modes | compare | campbell | mode-shape | flap``.
+"""The ``h9`` command line: ``h9 modes | compare | campbell | plot | mode-shape | flap``.
 
 Every subcommand is a thin layer over the Python API. Bad input (configuration, arguments) prints one
 line ``h9: error: ...`` to stderr and exits with 2.
@@ -250,9 +250,41 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
           f"cache, {p['refinement']} refinement points, {sum(fan.meta['flagged'].values())} flagged steps, "
           f"{sum(fan.meta['veerings'].values())} veerings, {fan.meta['seconds']:.1f} s", file=sys.stderr)
-    for path in paths:
+    for path in [*paths, _write_bands(out, [case.name for case in cases])]:
         print(path)
     return 0
+
+
+def _write_bands(out: Path, cases: list[str]) -> Path:
+    """``bands.csv`` of ``out/campbell.csv`` (:mod:`h9.sweep.bands`); the summary goes to stderr, as stdout
+    lists the written files."""
+    from h9.sweep import bands
+
+    found = bands.from_csv(out / "campbell.csv")
+    print(bands.summary(found, cases), file=sys.stderr)
+    return bands.write(found, out / bands.BANDS_FILE)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from h9.sweep import figures
+
+    out = Path(args.dir)
+    try:
+        lines = figures.read(out)
+    except FileNotFoundError as err:
+        name = Path(err.filename or "").name
+        hint = ("rerun h9 campbell with --out DIR: its points come from DIR/.h9cache" if name == figures.LINES_FILE
+                else "not an output directory of h9 campbell")
+        raise UsageError(f"{args.dir}: no {name} ({hint})") from None
+    for path in [*figures.draw(lines, out, args.operating_speed, args.fmax),
+                 _write_bands(out, [cl.case.name for cl in lines])]:
+        print(path)
+    return 0
+
+
+def _add_fan_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--operating-speed", type=_speed_hz, default=6.0, help="rotor speed marked in the fans (Hz)")
+    p.add_argument("--fmax", type=_positive_hz, default=None, help="upper frequency limit of the fans (Hz)")
 
 
 def _study_options(args: argparse.Namespace, study: Any) -> dict[str, Any]:
@@ -350,18 +382,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", default=None,
                    help="dask.distributed scheduler ADDRESS (instead of --jobs; needs the dist extra)")
     p.add_argument("--out", default="campbell",
-                   help="output directory (campbell.csv, campbell.json, PNGs; default ./campbell)")
+                   help="output directory (campbell.csv, campbell.json, fan_lines.csv, bands.csv, PNGs; "
+                        "default ./campbell)")
     p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.h9cache")
     p.add_argument("--follow", choices=("label", "shape"), default="label",
                    help="a track keeps one label, handed over between branches at veerings (label, default), "
                         "or is one continuous eigenvalue branch (shape)")
-    p.add_argument("--operating-speed", type=_speed_hz, default=6.0, help="rotor speed marked in the fans (Hz)")
-    p.add_argument("--fmax", type=_positive_hz, default=None, help="upper frequency limit of the fans (Hz)")
+    _add_fan_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_label_rule(p, "the label column")
     _add_blade_modes(p)
     p._negative_number_matcher = _NEGATIVE_LIST  # "--speeds -1:1:0.5" is a (bad) value, not an option
     p.set_defaults(func=_cmd_campbell)
+
+    p = sub.add_parser("plot", help="redraw the fans and bands.csv of a finished h9 campbell (no model, no sweep)")
+    p.add_argument("dir", metavar="DIR", help="output directory of h9 campbell (campbell.json, fan_lines.csv)")
+    _add_fan_options(p)
+    p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
     _add_model_options(p)

@@ -8,7 +8,7 @@ pitch cases (Fig. 7) or FEM and MBS (Figs. 8, 18).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -17,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.transforms import Bbox  # noqa: E402
+
+from h9.sweep.bands import DAMPING_FMIN_HZ, UNSTABLE_TOL  # noqa: E402
 
 FAMILY_COLOURS = {"F": "tab:blue", "L": "tab:red", "T": "tab:green", "S": "tab:purple", "R": "0.35",
                   "U": "tab:orange"}
@@ -39,11 +41,12 @@ def _lone(values: np.ndarray) -> np.ndarray:
 
 def draw_fan(ax: plt.Axes, speeds_hz: np.ndarray, values: np.ndarray, names: Sequence[str],
              style: str = "-", marker: str | None = None, lw: float = 1.2,
-             families: np.ndarray | None = None) -> None:
+             families: np.ndarray | None = None, colour: str | None = None) -> None:
     """One set of tracks: lines (``style``) or markers only (``style=""``), coloured by family.
 
     ``families`` (n_tracks x n_points of family letters) colours every stretch of a track by the
     family of its modes there, so a character change along a track shows; otherwise the name decides.
+    ``colour`` draws every track in that one colour instead (overlays of cases).
     """
     for r, (row, name) in enumerate(zip(values, names)):
         fam = families[r] if families is not None else np.full(len(row), family(name))
@@ -51,13 +54,13 @@ def draw_fan(ax: plt.Axes, speeds_hz: np.ndarray, values: np.ndarray, names: Seq
         for p in range(1, len(row) + 1):
             if p == len(row) or fam[p] != fam[start]:
                 stop = min(p + 1, len(row)) if style else p
-                colour = FAMILY_COLOURS.get(str(fam[start]), "k")
+                c = colour or FAMILY_COLOURS.get(str(fam[start]), "k")
                 ax.plot(speeds_hz[start:stop], row[start:stop], linestyle=style or "none", marker=marker,
-                        ms=3.5, mew=0.8, lw=lw, color=colour, fillstyle="none")
+                        ms=3.5, mew=0.8, lw=lw, color=c, fillstyle="none")
                 lone = _lone(row[start:stop]) if style and marker is None else None
                 if lone is not None and lone.any():  # a point without neighbours draws no line: mark it
                     ax.plot(speeds_hz[start:stop][lone], row[start:stop][lone], linestyle="none", marker=".",
-                            ms=4, color=colour)
+                            ms=4, color=c)
                 start = p
 
 
@@ -83,16 +86,6 @@ def mark_operating(ax: plt.Axes, operating_hz: float | None) -> None:
     if operating_hz is not None and lo <= operating_hz <= hi:
         ax.axvline(operating_hz, color="k", lw=0.8, ls="--", zorder=0)
         ax.text(operating_hz, ax.get_ylim()[1], " operating", fontsize=7, va="top", ha="left")
-
-
-UNSTABLE_TOL = 1e-3
-"""Damping ratio below -UNSTABLE_TOL counts as unstable in the shading. The frozen H9's eigen-solutions
-carry numerical damping of order 1e-5 even at rest, so a tighter threshold would shade everything."""
-
-
-DAMPING_FMIN_HZ = 0.2
-"""Modes below this are left out of damping fans: the H9's free-body modes (0.01-0.06 Hz, springs far softer
-than anything else) carry numerical damping of either sign up to ~2e-3 in the frozen analysis."""
 
 
 def damping_in_band(frequency_hz: np.ndarray, damping: np.ndarray, fmin: float, fmax: float) -> np.ndarray:
@@ -140,12 +133,13 @@ def frequency_axes(ax: plt.Axes, speeds_hz: np.ndarray, fmax: float, n_blades: i
     _speed_axes(ax, operating_hz, "frequency [Hz]", title)
 
 
-def damping_axes(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray,
+def damping_axes(ax: plt.Axes, speeds_hz: np.ndarray, damping: np.ndarray | None,
                  operating_hz: float | None = None, title: str = "") -> None:
-    """Zero line, unstable shading, labels and the operating speed of a damping fan."""
+    """Zero line, unstable shading (none if ``damping`` is None), labels and the operating speed of a damping fan."""
     _speed_limits(ax, speeds_hz)
     ax.axhline(0.0, color="k", lw=0.6)
-    shade_unstable(ax, speeds_hz, damping)
+    if damping is not None:
+        shade_unstable(ax, speeds_hz, damping)
     _speed_axes(ax, operating_hz, "damping ratio  -Re(λ)/|λ|  [-]", title)
 
 
@@ -185,18 +179,48 @@ def fan_pngs(speeds_hz: np.ndarray, frequency_hz: np.ndarray, damping: np.ndarra
              fmax: float | None = None, stem: str = "fan", families: np.ndarray | None = None,
              fmin_damping: float = DAMPING_FMIN_HZ) -> list[Path]:
     """``{stem}_frequency.png`` and ``{stem}_damping.png`` of one case (damping of the modes in
-    ``fmin_damping`` .. ``fmax`` Hz)."""
-    fmax = fmax or float(np.nanmax(frequency_hz)) * 1.02
+    ``fmin_damping`` .. ``fmax`` Hz, unstable speeds shaded)."""
+    return _fan_pair([(speeds_hz, frequency_hz, damping, names, {"families": families})], out_dir, stem, title,
+                     n_blades, operating_hz, fmax, fmin_damping, lambda ax: family_legend(ax, names))
+
+
+def overlay_pngs(cases: Sequence[str], speeds_hz: Sequence[np.ndarray], frequency_hz: Sequence[np.ndarray],
+                 damping: Sequence[np.ndarray], out_dir: str | Path, title: str = "", n_blades: int = 1,
+                 operating_hz: float | None = None, fmax: float | None = None, stem: str = "fan_overlay",
+                 fmin_damping: float = DAMPING_FMIN_HZ) -> list[Path]:
+    """``{stem}_frequency.png`` and ``{stem}_damping.png`` of several cases in one, a colour per case
+    (legend: ``cases``); per case the arrays of :func:`fan_pngs`. No shading: the cases' bands differ."""
+    colours = [f"C{k % 10}" for k in range(len(cases))]
+    curves = [(s, f, z, [""] * len(f), {"colour": c, "lw": 0.9, "families": np.full(f.shape, "", dtype=object)})
+              for s, f, z, c in zip(speeds_hz, frequency_hz, damping, colours)]
+
+    def legend(ax: plt.Axes) -> None:
+        ax.legend([plt.Line2D([], [], color=c, lw=2) for c in colours], cases, fontsize=7, loc="upper left",
+                  framealpha=0.9)
+
+    return _fan_pair(curves, out_dir, stem, title, n_blades, operating_hz, fmax, fmin_damping, legend)
+
+
+def _fan_pair(curves: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray, Sequence[str], dict]], out_dir: str | Path,
+              stem: str, title: str, n_blades: int, operating_hz: float | None, fmax: float | None,
+              fmin_damping: float, legend: Callable[[plt.Axes], None]) -> list[Path]:
+    """The frequency and damping PNGs of ``curves`` (speeds, frequencies, damping ratios, names, draw_fan
+    keywords) on common axes, unstable speeds shaded if there is one curve set; ``fmax`` default: 2 % above
+    the highest frequency."""
+    fmax = fmax or max(float(np.nanmax(f)) for _, f, _, _, _ in curves) * 1.02
+    speeds = np.concatenate([s for s, _, _, _, _ in curves])
     fig, ax = plt.subplots(figsize=(7, 5))
-    draw_fan(ax, speeds_hz, frequency_hz, names, families=families)
-    frequency_axes(ax, speeds_hz, fmax, n_blades, operating_hz, title)
-    family_legend(ax, names)
+    for s, f, _, names, style in curves:
+        draw_fan(ax, s, f, names, **style)
+    frequency_axes(ax, speeds, fmax, n_blades, operating_hz, title)
+    legend(ax)
     paths = [save(fig, Path(out_dir) / f"{stem}_frequency.png", quick_bbox=True)]
     fig, ax = plt.subplots(figsize=(7, 4))
-    visible = damping_in_band(frequency_hz, damping, fmin_damping, fmax)
-    draw_fan(ax, speeds_hz, visible, names, families=families)
-    damping_axes(ax, speeds_hz, visible, operating_hz, title)
-    family_legend(ax, names)
+    for s, f, z, names, style in curves:
+        visible = damping_in_band(f, z, fmin_damping, fmax)
+        draw_fan(ax, s, visible, names, **style)
+    damping_axes(ax, speeds, visible if len(curves) == 1 else None, operating_hz, title)
+    legend(ax)
     paths.append(save(fig, Path(out_dir) / f"{stem}_damping.png", quick_bbox=True))
     return paths
 

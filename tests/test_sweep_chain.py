@@ -263,7 +263,8 @@ def test_processes_and_dask_give_the_serial_result(cfg):
 def test_campbell_csv_and_metadata(cfg, tmp_path):
     cases = grid(parse_sets(["rotor.pitch_deg=0,20"]))
     fan = campbell(cfg, parse_speeds("0:8:1"), cases=cases, builder=chain, n_modes=3, progress=False)
-    csv_path, json_path = write(fan, tmp_path)
+    csv_path, json_path, lines_path = write(fan, tmp_path)
+    assert lines_path.name == "fan_lines.csv"
     rows = list(csv.DictReader(csv_path.open()))
     assert list(rows[0])[:5] == ["speed_hz", "track", "label", "frequency_hz", "damping_ratio"]
     assert len(rows) == 2 * 9 * 3  # cases x requested speeds x modes

@@ -18,7 +18,8 @@ def test_campbell_cli_writes_outputs_and_resumes(tmp_path, capsys):
     rows = list(csv.DictReader((tmp_path / "campbell.csv").open()))
     assert {r["case"] for r in rows} == {"rotor.pitch_deg=0", "rotor.pitch_deg=15"}
     assert len(rows) == 2 * 3 * 6
-    assert (tmp_path / "fan_1_frequency.png").is_file() and (tmp_path / "fan_2_damping.png").is_file()
+    for name in ("fan_pitch_deg_0_frequency.png", "fan_pitch_deg_15_damping.png", "fan_overlay_damping.png"):
+        assert (tmp_path / name).is_file()
     meta = json.loads((tmp_path / "campbell.json").read_text())
     assert meta["model_file"].endswith("h9/models/blade_articulated.toml")  # relative below the working directory
     assert main(args) == 0

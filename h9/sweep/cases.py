@@ -18,6 +18,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +46,20 @@ class Case:
 
     name: str
     overrides: dict[str, Any] = field(default_factory=dict)
+
+
+def case_slugs(cases: list[Case]) -> list[str]:
+    """File-name parts of the cases, from their overrides: ``delta3_deg_-30`` for ``rotor.delta3_deg=-30``
+    (each key's last part and its value, joined by ``_``; the name for a case without overrides), only
+    characters of ``[A-Za-z0-9._-]``. A slug that several cases would share gets the case's number (``_2``),
+    and if that still repeats one, every case is ``case_K``."""
+    def text(value: Any) -> str:
+        return f"{value:g}" if isinstance(value, float) else str(value)
+
+    raw = ["_".join(f"{k.rsplit('.', 1)[-1]}_{text(v)}" for k, v in c.overrides.items()) or c.name for c in cases]
+    slugs = [re.sub(r"[^A-Za-z0-9._-]+", "_", s.replace("+", "")).strip("_") or "case" for s in raw]
+    out = [f"{s}_{k}" if slugs.count(s) > 1 else s for k, s in enumerate(slugs, 1)]
+    return out if len(set(out)) == len(out) else [f"case_{k}" for k in range(1, len(cases) + 1)]
 
 
 def parse_speeds(text: str) -> np.ndarray:

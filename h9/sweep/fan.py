@@ -3,7 +3,8 @@
 :func:`campbell` runs every case at every requested speed, tracks the modes
 (:mod:`h9.sweep.tracking`), inserts mid-points where a step was ambiguous (up to ``refine`` halvings)
 and returns a :class:`Fan`. :func:`write` stores ``campbell.csv`` (docs/cli_contract.md: one row per
-requested speed and tracked mode) and ``campbell.json`` (configuration, versions, analysis, run stats).
+requested speed and tracked mode), ``campbell.json`` (configuration, versions, analysis, run stats) and
+``fan_lines.csv`` (the curves of the fans, :mod:`h9.sweep.figures`); :func:`write_pngs` draws the fans.
 
 Tracks are handed over by count-conserving labels (:func:`track_labels`) and named by the one they
 carry most; a row's ``label`` is the single-point label of ``h9 modes`` by the same rule (``labels``:
@@ -34,6 +35,7 @@ from h9.modes import check_label_rule, label_modes
 from h9.sweep.cache import Cache
 from h9.sweep.cases import Case
 from h9.sweep.executors import RunStats, run_tasks
+from h9.sweep.figures import LINES_FILE, CaseLines, draw, heading, write_lines
 from h9.sweep.points import Builder, PointResult, PointTask, builder_name, code_fingerprint, default_builder
 from h9.sweep.tracking import Tracks, character, track
 
@@ -118,6 +120,12 @@ class CaseFan:
 
         plots.draw_fan(ax, self.speeds_hz, self.drawn(what, band_hz), self.names("branch"),
                        families=self.families("branch"), **style)
+
+    def lines(self, meta: dict[str, Any]) -> CaseLines:
+        """What the fans draw (:func:`h9.sweep.figures.draw`), titled from the sweep's ``meta``."""
+        return CaseLines(self.case, heading(meta), self.cfg.rotor.n_blades, self.speeds_hz, self.names("branch"),
+                         self.values("frequency_hz", "branch"), self.values("damping_ratio", "branch"),
+                         self.families("branch"))
 
     def flagged(self) -> list[tuple[str, float]]:
         """(track, speed) of every step that stayed ambiguous."""
@@ -293,8 +301,9 @@ CSV_COLUMNS = ("speed_hz", "track", "label", "frequency_hz", "damping_ratio", "c
                "flag", "veering")
 
 
-def write(fan: Fan, out_dir: str | Path) -> tuple[Path, Path]:
-    """Write ``campbell.csv`` and ``campbell.json`` into ``out_dir``; return their paths."""
+def write(fan: Fan, out_dir: str | Path) -> list[Path]:
+    """Write ``campbell.csv``, ``campbell.json`` and ``fan_lines.csv`` (what the fans draw:
+    :mod:`h9.sweep.figures`) into ``out_dir``; return their paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     csv_path, json_path = out / "campbell.csv", out / "campbell.json"
@@ -305,22 +314,10 @@ def write(fan: Fan, out_dir: str | Path) -> tuple[Path, Path]:
             for row in cf.rows():
                 w.writerow({k: (f"{v:.15g}" if isinstance(v, float) else v) for k, v in row.items()})
     json_path.write_text(json.dumps(fan.meta, indent=2, default=str) + "\n")
-    return csv_path, json_path
+    return [csv_path, json_path, write_lines([cf.lines(fan.meta) for cf in fan.cases], out / LINES_FILE)]
 
 
 def write_pngs(fan: Fan, out_dir: str | Path, operating_hz: float | None = None,
                fmax: float | None = None) -> list[Path]:
-    """Frequency and damping fan PNGs of every case (``fan_frequency.png`` ... for a single case)."""
-    from h9 import plots
-
-    paths = []
-    for k, cf in enumerate(fan.cases):
-        stem = "fan" if len(fan.cases) == 1 else f"fan_{k + 1}"
-        title = f"{cf.cfg.name} ({fan.meta['method']}, {fan.meta['analysis']})" + (
-            "" if cf.case.name == "base" else f": {cf.case.name}")
-        paths += plots.fan_pngs(cf.speeds_hz, cf.values("frequency_hz", "branch"),
-                                cf.values("damping_ratio", "branch"), cf.names("branch"), out_dir, title=title,
-                                n_blades=cf.cfg.rotor.n_blades, operating_hz=operating_hz, fmax=fmax, stem=stem,
-                                families=cf.families("branch"))
-    return paths
-
+    """Frequency and damping fan PNGs of every case, and their overlay (:func:`h9.sweep.figures.draw`)."""
+    return draw([cf.lines(fan.meta) for cf in fan.cases], out_dir, operating_hz, fmax)
