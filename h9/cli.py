@@ -28,6 +28,7 @@ from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
 from h9.analysis.errors import NotApplicable
 from h9.build import METHODS
+from h9.linear import NotFinite
 from h9.modes import LABEL_RULES
 
 DEFAULTS = {"method": "fem", "analysis": "frozen", "labels": "paper"}
@@ -513,6 +514,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             return args.func(args)
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)
+        return 2
+    except NotFinite as err:  # physically impossible data that passed the configuration checks
+        print(f"h9: error: {getattr(args, 'model', 'the model')}: {err}", file=sys.stderr)
         return 2
     except NotApplicable as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
         print(f"h9: error: --analysis {getattr(args, 'analysis', '')}: {err}", file=sys.stderr)

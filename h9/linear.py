@@ -63,6 +63,11 @@ def _perturb(a: np.ndarray, name: str, rtol: float) -> np.ndarray:
     return out
 
 
+class NotFinite(ValueError):
+    """M, D, K (or the first-order form M^-1 K, M^-1 D) hold NaN or inf: the model's data are not
+    physical (a unit slip such as a density of 1e-300 kg/m^3)."""
+
+
 @dataclass(frozen=True, eq=False)
 class Dofs:
     """The DOF table of a system (see module docstring): one entry per DOF in every column."""
@@ -134,7 +139,7 @@ class LinearSystem:
             if a.shape != (n, n):
                 raise ValueError(f"{name} has shape {a.shape}, expected ({n}, {n})")
             if not np.all(np.isfinite(a)):
-                raise ValueError(f"{name} contains NaN or inf")
+                raise NotFinite(f"{name} contains NaN or inf")
         if len(self.dofs) != n:
             raise ValueError(f"the DOF table has {len(self.dofs)} entries, expected {n}")
         rtol = perturbation_rtol()
@@ -184,6 +189,9 @@ class LinearSystem:
         A[:n, n:] = np.eye(n)
         A[n:, :n] = -Minv_K
         A[n:, n:] = -Minv_D
+        if not np.all(np.isfinite(A)):
+            raise NotFinite("M^-1 K or M^-1 D is not finite: the mass is far too small for the stiffness "
+                            "(check the units of density, inertia and stiffness)")
         return A
 
     def save(self, path: str) -> None:

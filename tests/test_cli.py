@@ -196,3 +196,11 @@ def test_a_blade_that_cannot_turn_is_an_error(capsys):
     code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--set", "blade.length_m=8000")
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "blade_articulated.toml: blade: cannot turn at --speed 6 Hz: centrifugal strain" in err
+
+
+def test_non_finite_matrices_are_an_error(capsys):
+    """A density of 1e-300 kg/m^3 passes the configuration checks (it is positive) but makes M^-1 K
+    overflow: one line naming the model, exit 2, instead of a traceback from the eigen-solver."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--set", "blade.density_kg_m3=1e-300")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("h9: error: blade_articulated: M^-1 K or M^-1 D is not finite")
