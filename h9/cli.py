@@ -1,19 +1,24 @@
-"""The ``h9`` command line: ``h9 modes | compare | campbell | mode-shape | flap``.
+"""The ``h9`` command line: ``h9 modes | compare | campbell | plot | mode-shape | flap``.
 
 Every subcommand is a thin layer over the Python API. Bad input (configuration, arguments) prints one
-line ``h9: error: ...`` to stderr and exits with 2.
+line ``h9: error: ...`` to stderr and exits with 2. Implausible input (:class:`h9.config.PlausibilityWarning`)
+prints ``h9: warning: ...`` to stderr and goes into JSON output under ``"warnings"``.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import io
 import json
 import math
 import re
 import sys
-from collections.abc import Sequence
+import threading
+import time
+import warnings
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -23,6 +28,7 @@ from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
 from h9.analysis.errors import NotApplicable
 from h9.build import METHODS
+from h9.linear import NotFinite
 from h9.modes import LABEL_RULES
 
 DEFAULTS = {"method": "fem", "analysis": "frozen", "labels": "paper"}
@@ -38,6 +44,53 @@ MAX_FRAMES = 360
 
 class UsageError(Exception):
     """Bad command-line input; reported as one line, exit code 2."""
+
+
+_WARNINGS: list[str] = []
+"""The plausibility warnings of the running command, in order, each once (:func:`main` resets them)."""
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """``warnings.showwarning`` of the CLI: plausibility warnings once each as ``h9: warning: ...`` on stderr."""
+    if not issubclass(category, config.PlausibilityWarning):
+        _default_show_warning(message, category, filename, lineno, file, line)
+    elif str(message) not in _WARNINGS:
+        _WARNINGS.append(str(message))
+        print(f"h9: warning: {message}", file=sys.stderr)
+
+
+_default_show_warning = warnings.showwarning
+
+
+def with_warnings(doc: dict[str, Any]) -> dict[str, Any]:
+    """A JSON document with the command's warnings so far added under ``"warnings"``."""
+    return {**doc, "warnings": list(_WARNINGS)}
+
+
+STEP_NOTE_S = 3.0
+"""A step of a command running longer than this (s) says so on stderr (a log file shows what runs)."""
+
+
+@contextlib.contextmanager
+def _step(text: str, start: float) -> Iterator[None]:
+    """Run a step; if it takes over :data:`STEP_NOTE_S`, print ``text ... [T s]`` then and ``text: done
+    [T s]`` at its end (T since ``start``, s). Fast steps and errors print nothing more than the error."""
+    fired: list[bool] = []
+
+    def note() -> None:
+        fired.append(True)
+        print(f"{text} ... [{time.perf_counter() - start:.0f} s]", file=sys.stderr, flush=True)
+
+    timer = threading.Timer(STEP_NOTE_S, note)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+    if fired:
+        print(f"{text}: done [{time.perf_counter() - start:.0f} s]", file=sys.stderr, flush=True)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -122,7 +175,7 @@ def _add_blade_modes(p: argparse.ArgumentParser) -> None:
 def _cmd_modes(args: argparse.Namespace) -> int:
     from h9.analysis import analyse
     from h9.build import linear_system
-    from h9.compare import fixed
+    from h9.compare import fixed, signed
 
     if args.n is not None and args.n < 1:
         raise UsageError(f"--n must be a positive integer, got {args.n}")
@@ -130,6 +183,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         raise UsageError(f"--frame {args.frame}: only with --analysis mbc or floquet (the frozen analysis has "
                          "one frame: blades relative to the hub, fuselage and suspension inertial)")
     cfg = config.load(args.model, config.parse_overrides(args.set))
+    config.check_speeds(cfg, [args.speed])  # plausibility (issue 13): error or h9: warning
     system = linear_system(cfg, args.speed, args.method)
     if args.blade_modes is not None:
         from h9.analysis.reduction import reduce
@@ -143,18 +197,19 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
                "speed_hz": args.speed, "modes": records}
-        print(json.dumps(doc, indent=1))
+        print(json.dumps(with_warnings(doc), indent=1))
     elif args.format == "csv":
         buf = io.StringIO()
-        w = csv.DictWriter(buf, fieldnames=["index", "frequency_hz", "damping_ratio", "label"], lineterminator="\n")
+        w = csv.DictWriter(buf, fieldnames=list(records[0]), lineterminator="\n")
         w.writeheader()
         w.writerows(records)
         print(buf.getvalue(), end="")
     else:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
-        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12}")
+        print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12} {'Re lambda [1/s]':>16}")
         for r in records:
-            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12}")
+            print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12} "
+                  f"{signed(r['real_per_s'], 5):>16}")
     return 0
 
 
@@ -166,8 +221,11 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 def _cmd_compare(args: argparse.Namespace) -> int:
     from h9.compare import compare_table
 
+    if args.analysis != "frozen":
+        raise UsageError(f"--analysis {args.analysis}: the paper's tables are frozen-time results, so h9 compare "
+                         f"runs the frozen analysis only (exact modes: h9 modes MODEL --analysis {args.analysis})")
     number = int(args.table.removeprefix("table"))
-    comp = compare_table(number, args.method, args.analysis)
+    comp = compare_table(number, args.method)
     if args.format == "csv":
         rows = comp.rows()
         buf = io.StringIO()
@@ -232,6 +290,8 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
                                                                "labels": args.labels}
         for case in cases:  # validate every combination before the sweep starts
             cfg.replace(**case.overrides)
+    for case in cases:  # plausibility (issue 13): error or h9: warning
+        config.check_speeds(cfg.replace(**case.overrides), speeds, "--speeds", case.overrides)
     n_modes = args.n or opts.pop("n_modes", None) or (60 if cfg.kind == "helicopter" else 30)
     opts.pop("n_modes", None)
     out = _out_dir(args.out)
@@ -245,14 +305,47 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     finally:
         if scheduler is not None:
             scheduler.close()
+    fan.meta["warnings"] = with_warnings({})["warnings"]  # plausibility (issue 13) into campbell.json
     paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
     p = fan.meta["points"]
     print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
           f"cache, {p['refinement']} refinement points, {sum(fan.meta['flagged'].values())} flagged steps, "
           f"{sum(fan.meta['veerings'].values())} veerings, {fan.meta['seconds']:.1f} s", file=sys.stderr)
-    for path in paths:
+    for path in [*paths, _write_bands(out, [case.name for case in cases])]:
         print(path)
     return 0
+
+
+def _write_bands(out: Path, cases: list[str]) -> Path:
+    """``bands.csv`` of ``out/campbell.csv`` (:mod:`h9.sweep.bands`); the summary goes to stderr, as stdout
+    lists the written files."""
+    from h9.sweep import bands
+
+    found = bands.from_csv(out / "campbell.csv")
+    print(bands.summary(found, cases), file=sys.stderr)
+    return bands.write(found, out / bands.BANDS_FILE)
+
+
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from h9.sweep import figures
+
+    out = Path(args.dir)
+    try:
+        lines = figures.read(out)
+    except FileNotFoundError as err:
+        name = Path(err.filename or "").name
+        hint = ("rerun h9 campbell with --out DIR: its points come from DIR/.h9cache" if name == figures.LINES_FILE
+                else "not an output directory of h9 campbell")
+        raise UsageError(f"{args.dir}: no {name} ({hint})") from None
+    for path in [*figures.draw(lines, out, args.operating_speed, args.fmax),
+                 _write_bands(out, [cl.case.name for cl in lines])]:
+        print(path)
+    return 0
+
+
+def _add_fan_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--operating-speed", type=_speed_hz, default=6.0, help="rotor speed marked in the fans (Hz)")
+    p.add_argument("--fmax", type=_positive_hz, default=None, help="upper frequency limit of the fans (Hz)")
 
 
 def _study_options(args: argparse.Namespace, study: Any) -> dict[str, Any]:
@@ -297,15 +390,21 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     from h9.geometry import drawable
 
     out = _out_dir(args.out)
+    start = time.perf_counter()
     cfg = config.load(args.model, config.parse_overrides(args.set))
-    system = linear_system(cfg, args.speed, args.method)
+    config.check_speeds(cfg, [args.speed])
+    with _step(f"mode-shape: building {cfg.name} ({args.method}, {args.speed:g} Hz)", start):
+        system = linear_system(cfg, args.speed, args.method)
     if not drawable(system):
         raise UsageError(f"{args.model}: a {cfg.kind} model has no elastic blades to draw a mode shape of")
     n_modes = args.mode + 4 if system.n_dof > 600 else None
-    modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
+    with _step(f"mode-shape: analysing {system.n_dof} DOFs ({args.analysis})", start):
+        modes = analyse(system, args.analysis, n_modes=n_modes, blade_modes=args.blade_modes)
     if args.mode > len(modes):
         raise UsageError(f"--mode {args.mode}: the model has {len(modes)} modes")
-    for path in mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames):
+    with _step(f"mode-shape: drawing mode {args.mode} (PNG, GIF of {args.frames} frames, GLB)", start):
+        paths = mode_shape_files(cfg, system, modes, args.mode - 1, out, frames=args.frames)
+    for path in paths:
         print(path)
     return 0
 
@@ -336,9 +435,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     from h9.reference.paper import TABLES
 
-    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%)")
+    p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%, summary)")
     p.add_argument("table", choices=[f"table{n}" for n in TABLES])
-    _add_method_analysis(p)
+    p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
+                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+    p.add_argument("--analysis", choices=ANALYSES, default="frozen",
+                   help="frozen only (the default): the paper's tables are frozen-time results")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown", help="output (default markdown)")
     p.set_defaults(func=_cmd_compare)
 
@@ -350,18 +452,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scheduler", default=None,
                    help="dask.distributed scheduler ADDRESS (instead of --jobs; needs the dist extra)")
     p.add_argument("--out", default="campbell",
-                   help="output directory (campbell.csv, campbell.json, PNGs; default ./campbell)")
+                   help="output directory (campbell.csv, campbell.json, fan_lines.csv, bands.csv, PNGs; "
+                        "default ./campbell)")
     p.add_argument("--no-cache", action="store_true", help="do not read or write OUT/.h9cache")
     p.add_argument("--follow", choices=("label", "shape"), default="label",
                    help="a track keeps one label, handed over between branches at veerings (label, default), "
                         "or is one continuous eigenvalue branch (shape)")
-    p.add_argument("--operating-speed", type=_speed_hz, default=6.0, help="rotor speed marked in the fans (Hz)")
-    p.add_argument("--fmax", type=_positive_hz, default=None, help="upper frequency limit of the fans (Hz)")
+    _add_fan_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_label_rule(p, "the label column")
     _add_blade_modes(p)
     p._negative_number_matcher = _NEGATIVE_LIST  # "--speeds -1:1:0.5" is a (bad) value, not an option
     p.set_defaults(func=_cmd_campbell)
+
+    p = sub.add_parser("plot", help="redraw the fans and bands.csv of a finished h9 campbell (no model, no sweep)")
+    p.add_argument("dir", metavar="DIR", help="output directory of h9 campbell (campbell.json, fan_lines.csv)")
+    _add_fan_options(p)
+    p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
     _add_model_options(p)
@@ -396,14 +503,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``h9`` console script; returns the exit code."""
     parser = build_parser()
+    _WARNINGS.clear()
     try:
         args, extra = parser.parse_known_args(argv)
         if extra:  # argparse would name the top-level parser ("h9"), not the subcommand
             raise UsageError(f"h9 {args.command}: unrecognized arguments: {' '.join(extra)}")
-        with threadpool_limits(1, user_api="blas"):  # small dense problems; processes parallelise sweeps
+        with threadpool_limits(1, user_api="blas"), warnings.catch_warnings():  # BLAS: processes parallelise
+            warnings.simplefilter("always", config.PlausibilityWarning)  # once each per command: _show_warning
+            warnings.showwarning = _show_warning
             return args.func(args)
     except (UsageError, config.ConfigError) as err:
         print(f"h9: error: {err}", file=sys.stderr)
+        return 2
+    except NotFinite as err:  # physically impossible data that passed the configuration checks
+        print(f"h9: error: {getattr(args, 'model', 'the model')}: {err}", file=sys.stderr)
         return 2
     except NotApplicable as err:  # the analysis does not apply to this model (e.g. MBC on one blade)
         print(f"h9: error: --analysis {getattr(args, 'analysis', '')}: {err}", file=sys.stderr)

@@ -63,6 +63,11 @@ def _perturb(a: np.ndarray, name: str, rtol: float) -> np.ndarray:
     return out
 
 
+class NotFinite(ValueError):
+    """M, D, K (or the first-order form M^-1 K, M^-1 D) hold NaN or inf: the model's data are not
+    physical (a unit slip such as a density of 1e-300 kg/m^3)."""
+
+
 @dataclass(frozen=True, eq=False)
 class Dofs:
     """The DOF table of a system (see module docstring): one entry per DOF in every column."""
@@ -134,7 +139,7 @@ class LinearSystem:
             if a.shape != (n, n):
                 raise ValueError(f"{name} has shape {a.shape}, expected ({n}, {n})")
             if not np.all(np.isfinite(a)):
-                raise ValueError(f"{name} contains NaN or inf")
+                raise NotFinite(f"{name} contains NaN or inf")
         if len(self.dofs) != n:
             raise ValueError(f"the DOF table has {len(self.dofs)} entries, expected {n}")
         rtol = perturbation_rtol()
@@ -168,8 +173,12 @@ class LinearSystem:
             raise KeyError(f"no DOF labelled {label!r}") from None
 
     def with_matrices(self, M: np.ndarray, D: np.ndarray, K: np.ndarray, **changes: Any) -> LinearSystem:
-        """Copy with new matrices (same DOFs)."""
-        return replace(self, M=M, D=D, K=K, **changes)
+        """Copy with new matrices (same DOFs) and ``changes`` to other fields.
+
+        ``at_azimuth`` is dropped (None) unless ``changes`` gives one: the old one would rebuild the model
+        without the new matrices. Without it Floquet refuses the copy (NotApplicable) and MBC skips its
+        time-variance check."""
+        return replace(self, M=M, D=D, K=K, **{"at_azimuth": None, **changes})
 
     def state_matrix(self) -> np.ndarray:
         """First-order form x' = A x with x = [q, q']."""
@@ -180,6 +189,9 @@ class LinearSystem:
         A[:n, n:] = np.eye(n)
         A[n:, :n] = -Minv_K
         A[n:, n:] = -Minv_D
+        if not np.all(np.isfinite(A)):
+            raise NotFinite("M^-1 K or M^-1 D is not finite: the mass is far too small for the stiffness "
+                            "(check the units of density, inertia and stiffness)")
         return A
 
     def save(self, path: str) -> None:

@@ -22,7 +22,7 @@ def test_modes_json_contract(capsys):
     assert header == ("blade_articulated", "fem", "frozen", 6.0)
     modes = doc["modes"]
     assert [m["index"] for m in modes] == list(range(1, len(modes) + 1))
-    assert set(modes[0]) == {"index", "frequency_hz", "damping_ratio", "label"}
+    assert list(modes[0]) == ["index", "frequency_hz", "damping_ratio", "label", "real_per_s"]
     f = [m["frequency_hz"] for m in modes]
     assert f == sorted(f)
     assert modes[0]["label"] == "1.L" and modes[0]["frequency_hz"] == pytest.approx(1.8918, abs=5e-4)
@@ -31,9 +31,21 @@ def test_modes_json_contract(capsys):
 def test_modes_csv_and_table_agree(capsys):
     _, csv_out, _ = run(capsys, "modes", "blade_clamped", "--speed", "6", "--n", "4", "--format", "csv")
     lines = csv_out.strip().splitlines()
-    assert lines[0] == "index,frequency_hz,damping_ratio,label" and len(lines) == 5
+    assert lines[0] == "index,frequency_hz,damping_ratio,label,real_per_s" and len(lines) == 5
     _, table, _ = run(capsys, "modes", "blade_clamped", "--speed", "6", "--n", "4")
-    assert "1.L" in table and "3.4146" in table
+    assert "1.L" in table and "3.4146" in table and "Re lambda [1/s]" in table
+
+
+def test_real_eigenvalues_keep_their_size(capsys):
+    """The damped lag hinges of the standing ground-resonance rotor are real eigenvalues (f = 0, zeta = 1):
+    real_per_s keeps their decay rate, -c / I = -3000/980 1/s for the three that do not move the hub."""
+    code, out, _ = run(capsys, "modes", "ground_resonance", "--format", "json")
+    assert code == 0
+    real = [m["real_per_s"] for m in json.loads(out)["modes"] if m["damping_ratio"] == 1.0]
+    assert len(real) == 5 and all(r < -3.0 for r in real)
+    assert sum(abs(r / (-3000.0 / 980.0) - 1) < 1e-9 for r in real) == 3
+    _, table, _ = run(capsys, "modes", "ground_resonance")
+    assert "-3.06122" in table
 
 
 def test_label_rules_on_table4(capsys):
@@ -163,3 +175,32 @@ def test_a_bad_override_in_a_study_case_names_the_study_file_and_case(capsys, tm
 def test_unknown_option_names_the_subcommand(capsys):
     code, _, err = run(capsys, "compare", "table3", "--bogus")
     assert code == 2 and err.strip() == "h9: error: h9 compare: unrecognized arguments: --bogus"
+
+
+def test_warnings_on_stderr_and_in_json(capsys):
+    """Implausible input runs, with one ``h9: warning:`` line each on stderr and the list in the JSON."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "37.7", "--n", "2", "--format", "json",
+                         "--set", "rotor.delta3_deg=-0.52")
+    assert code == 0
+    lines = err.strip().splitlines()
+    assert len(lines) == 2 and all(line.startswith("h9: warning: ") for line in lines)
+    warnings = json.loads(out)["warnings"]
+    assert [w in err for w in warnings] == [True, True]
+    assert "looks like radians" in warnings[0] and "did you give rad/s?" in warnings[1]
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--n", "2", "--format", "json")
+    assert json.loads(out)["warnings"] == [] and err == ""
+
+
+def test_a_blade_that_cannot_turn_is_an_error(capsys):
+    """`blade.length_m=8000` printed every mode at 0.0000 Hz, damping 1; now one line, exit 2."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--set", "blade.length_m=8000")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "blade_articulated.toml: blade: cannot turn at --speed 6 Hz: centrifugal strain" in err
+
+
+def test_non_finite_matrices_are_an_error(capsys):
+    """A density of 1e-300 kg/m^3 passes the configuration checks (it is positive) but makes M^-1 K
+    overflow: one line naming the model, exit 2, instead of a traceback from the eigen-solver."""
+    code, out, err = run(capsys, "modes", "blade_articulated", "--speed", "6", "--set", "blade.density_kg_m3=1e-300")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("h9: error: blade_articulated: M^-1 K or M^-1 D is not finite")
