@@ -9,6 +9,8 @@ import json
 import re
 from importlib import resources
 
+import pytest
+
 from h9.cli import main
 from h9.sweep import executors
 from h9.sweep.executors import LineProgress
@@ -122,3 +124,21 @@ def test_a_long_step_says_so(monkeypatch, capsys):
         pass
     assert re.fullmatch(r"mode-shape: analysing 1234 DOFs \(mbc\) \.\.\. \[0 s\]\n"
                         r"mode-shape: analysing 1234 DOFs \(mbc\): done \[\d s\]\n", capsys.readouterr().err)
+
+
+def test_campbell_rows_carry_the_real_part():
+    """Every campbell.csv row carries Re lambda (real_per_s, 1/s), consistent with its frequency and damping
+    ratio: Re lambda = -zeta |lambda|, |lambda| = 2 pi f / sqrt(1 - zeta^2); a real eigenvalue keeps its size."""
+    import math
+
+    from h9 import config
+    from h9.sweep import campbell
+    from h9.sweep.fan import CSV_COLUMNS
+
+    rows = campbell(config.load("ground_resonance"), [0.0, 3.0], n_modes=12, progress=False).cases[0].rows()
+    assert list(rows[0]) == [c for c in CSV_COLUMNS]
+    for r in rows:
+        f, z, re = r["frequency_hz"], r["damping_ratio"], r["real_per_s"]
+        if f > 0 and abs(z) < 1:
+            assert re == pytest.approx(-z * 2 * math.pi * f / math.sqrt(1 - z * z), rel=1e-9, abs=1e-12)
+    assert any(r["frequency_hz"] == 0 and r["real_per_s"] < -1.0 for r in rows)  # damped lag modes at rest

@@ -153,7 +153,8 @@ class CaseFan:
                 out.append({
                     "speed_hz": pt.speed_hz, "track": self.tracks.names[t], "label": labels[j],
                     "frequency_hz": float(pt.modes.frequency_hz[j]),
-                    "damping_ratio": float(pt.modes.damping_ratio[j]), "case": self.case.name,
+                    "damping_ratio": float(pt.modes.damping_ratio[j]),
+                    "real_per_s": float(pt.modes.eigenvalues[j].real), "case": self.case.name,
                     "rotor_class": pt.rotor_class[j], "mac": float(self.tracks.mac[t, p]),
                     "flag": "ambiguous" if self.tracks.ambiguous[t, p] else "",
                     "veering": ";".join(partners),
@@ -297,8 +298,9 @@ def versions() -> dict[str, str]:
     return out
 
 
-CSV_COLUMNS = ("speed_hz", "track", "label", "frequency_hz", "damping_ratio", "case", "rotor_class", "mac",
-               "flag", "veering")
+CSV_COLUMNS = ("speed_hz", "track", "label", "frequency_hz", "damping_ratio", "real_per_s", "case", "rotor_class",
+               "mac", "flag", "veering")
+"""campbell.csv's columns; ``real_per_s`` is Re lambda (1/s), the size of a real eigenvalue (frequency 0)."""
 
 
 def write(fan: Fan, out_dir: str | Path) -> list[Path]:
