@@ -318,6 +318,18 @@ MIXED_SHARE = 0.3
 energy (delta3 alone couples flap and lag by up to 30% at alpha0 = 30 deg: such modes join a group
 only if a neighbour is mixed as well)."""
 
+SHARE_DIGITS = 6
+"""Kinetic-energy shares are compared to this many decimals. The two members of a cos/sin pair of
+identical blades have equal shares (50/50 flap/lag in a veering on the H9 at 4 Hz); round-off of 1e-8
+would otherwise give them different families, and other machines other labels."""
+
+
+def largest_share(energy: np.ndarray) -> np.ndarray:
+    """Index of every row's largest share (SHARE_DIGITS decimals; equal ones: the first family)."""
+    rounded = np.round(energy, SHARE_DIGITS)
+    return np.argmax(rounded >= rounded.max(axis=1, keepdims=True, initial=0.0), axis=1)
+
+
 VEERING_RATIO = 1.15
 """Mixed modes whose |lambda| lie within this ratio of their neighbour's form one veering group (the
 veering pairs of the single blade are 2-6% apart at their closest approach)."""
@@ -337,7 +349,7 @@ def dominant_families(lam: np.ndarray, energy: np.ndarray, conserve: bool = Fals
     argmax already respects those counts (a clean veering pair 55/45 - 45/55, every pure mode) the
     result is the same.
     """
-    fam = np.argmax(energy, axis=1)
+    fam = largest_share(energy)
     mixed = np.flatnonzero(energy.max(axis=1, initial=0.0) <= 1.0 - MIXED_SHARE)
     if not conserve or len(mixed) < 2:
         return fam
@@ -357,10 +369,10 @@ def _count_preserving(energy: np.ndarray) -> np.ndarray:
     largest-remainder rounding of the group's summed eligible shares and given to the modes by the
     assignment (Hungarian) with the largest summed share.
     """
-    best = np.argmax(energy, axis=1)
+    best = largest_share(energy)
     eligible = energy >= MIXED_SHARE
     eligible[np.arange(len(energy)), best] = True
-    share = np.where(eligible, energy, 0.0)
+    share = np.where(eligible, np.round(energy, SHARE_DIGITS), 0.0)  # equal shares tie exactly, not by round-off
     total = share.sum(axis=0)
     counts = np.floor(total).astype(int)
     rest = len(energy) - counts.sum()

@@ -214,25 +214,37 @@ HANDOVER_RATIO = 1.08
 
 
 def character(label: str) -> str:
-    """The family of a label or track name: ``"3.L"`` -> ``"L"``, ``"7.F cyclic#2"`` -> ``"F"``.
-
-    The multiblade class is left out: inside a cluster of identical blades the eigen-solver's basis,
-    and so each member's class, is arbitrary.
-    """
+    """The family of a label or track name: ``"3.L"`` -> ``"L"``, ``"7.F cyclic#2"`` -> ``"F"``."""
     return re.split(r"[ #]", label.split(".", 1)[-1])[0]
 
 
-def handover(chars: list[str], branch: np.ndarray, new_chars: list[str], eigenvalues: np.ndarray) -> np.ndarray:
+def multiblade_class(label: str) -> str:
+    """The multiblade class of a label or track name: ``"7.F cyclic#2"`` -> ``"cyclic"`` ("" if none).
+    With canonical bases (:mod:`h9.canonical`) it is no longer arbitrary inside a cluster."""
+    parts = label.split("#", 1)[0].split(" ", 1)
+    return parts[1] if len(parts) > 1 else ""
+
+
+CLASS_PENALTY = 0.01
+"""Hand-over cost of reaching a branch of another multiblade class: more than any |lambda| ratio a
+hand-over accepts ((log HANDOVER_RATIO)^2 = 0.0059), so a reactionless track takes a reactionless
+branch where there is one. Without it the two members of a cos/sin pair compete for one branch of
+another class at equal cost, and round-off decided which took it."""
+
+
+def handover(labels: list[str], branch: np.ndarray, new_labels: list[str], eigenvalues: np.ndarray) -> np.ndarray:
     """New mode of every track after the veering hand-overs of one step.
 
-    ``chars[t]`` is track t's character and ``branch[t]`` the new mode its MAC branch reached (-1:
-    none). Tracks whose branch now has another character are *displaced*; they are reassigned among
-    their branches (Hungarian) so that as many as possible reach a branch of their own character
-    within HANDOVER_RATIO (nearest first: the summed squared log ratio of |lambda| is least, which
-    pairs them in frequency order; summed plain log ratios tie between orders, and round-off decided),
-    and the others keep their branch.
+    ``labels[t]`` names track t (its family is its character, :func:`character`) and ``branch[t]`` is
+    the new mode its MAC branch reached (-1: none); ``new_labels`` name the new modes. Tracks whose
+    branch now has another character are *displaced*; they are reassigned among their branches
+    (Hungarian) so that as many as possible reach a branch of their own character within
+    HANDOVER_RATIO, nearest first (the summed squared log ratio of |lambda| is least, which pairs them
+    in frequency order; summed plain log ratios tie between orders, and round-off decided), of their
+    own multiblade class where possible (CLASS_PENALTY); the others keep their branch.
     """
     out = branch.copy()
+    chars, new_chars = [character(x) for x in labels], [character(x) for x in new_labels]
     moved = [t for t, j in enumerate(branch) if j >= 0 and new_chars[j] != chars[t]]
     if len(moved) < 2:
         return out
@@ -240,7 +252,9 @@ def handover(chars: list[str], branch: np.ndarray, new_chars: list[str], eigenva
     size = np.maximum(np.abs(eigenvalues[targets]), 1e-300)
     ratio = np.abs(np.log(size[None, :] / size[:, None]))
     fits = np.array([[new_chars[j] == chars[t] for j in targets] for t in moved]) & (ratio <= np.log(HANDOVER_RATIO))
-    cost = np.where(fits, ratio**2, np.inf)  # squared: |log| sums tie for every non-crossing pairing
+    other_class = np.array([[multiblade_class(new_labels[j]) != multiblade_class(labels[t]) for j in targets]
+                            for t in moved])
+    cost = np.where(fits, ratio**2 + CLASS_PENALTY * other_class, np.inf)
     np.fill_diagonal(cost, 1.0)  # keeping the branch: allowed, worse than any hand-over
     rows, cols = linear_sum_assignment(np.where(np.isfinite(cost), cost, 1e9))
     for r, c in zip(rows, cols):
@@ -295,8 +309,7 @@ def track(eigenvalues: list[np.ndarray], shapes: list[np.ndarray], labels: list[
         branch = step.new_of
         new = branch
         if follow == "label":
-            new = handover([character(names[t]) for t in tracks], branch,
-                           [character(lab) for lab in labels[p]], eigenvalues[p])
+            new = handover([names[t] for t in tracks], branch, list(labels[p]), eigenvalues[p])
             on = np.flatnonzero(new >= 0)  # hand-overs rank a cluster's members alike: settle them by MAC
             new = new.copy()
             new[on] = _within_clusters(ref[:, old_modes], shapes[p], step.cluster, on, new[on])
