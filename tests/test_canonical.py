@@ -99,8 +99,10 @@ def test_h9_fan_from_perturbed_matrices_has_the_same_rows_tracks_and_labels():
     sensitivity, not round-off of the analysis): measured 1.9e-7 at 0.52 Hz (the cyclic flap-hinge
     mode at 0.5 Hz; 1.9e-8 for delta = 1e-14), 2.4e-5 for the free-body modes at 0.01 Hz. Both fit a
     change of lambda^2 of about delta omega_s^2 with omega_s = 1e4 rad/s, the stiffest modes' scale
-    (4e-6 and 2e-7 rad^2/s^2 measured): a frequency is held to that, relative delta omega_s^2 /
-    (2 (2 pi f)^2), where it is larger than 1e-7 (below 1.1 Hz for delta = 1e-13)."""
+    (4e-6 and 2e-7 rad^2/s^2 measured); over nine perturbation seeds the largest was 1.3 times that
+    (the 3.L collective mode at 0.59-1.1 Hz). A frequency is held to three times the estimate,
+    relative 3 delta omega_s^2 / (2 (2 pi f)^2), where that is larger than 1e-7 (below 1.9 Hz for
+    delta = 1e-13)."""
     cfg = config.load("h9")
     speeds = parse_speeds("0:8:0.5")
     base = rows_by_key(campbell(cfg, speeds, n_modes=60, jobs=2, progress=False))
@@ -111,7 +113,7 @@ def test_h9_fan_from_perturbed_matrices_has_the_same_rows_tracks_and_labels():
     for key, row in base.items():
         f, g = row["frequency_hz"], pert[key]["frequency_hz"]
         if f > 0:
-            assert g == pytest.approx(f, rel=max(1e-7, delta * 1e8 / (2 * (2 * np.pi * f) ** 2))), key
+            assert g == pytest.approx(f, rel=max(1e-7, 3 * delta * 1e8 / (2 * (2 * np.pi * f) ** 2))), key
 
 
 @pytest.mark.slow

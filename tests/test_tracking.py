@@ -316,3 +316,26 @@ def test_single_blade_branches_do_not_cross_at_veerings(blade_fan):
         assert before * after > 0, (a, b, s)
         checked += 1
     assert checked >= 2
+
+
+def test_equal_shares_give_the_first_family_whatever_the_round_off():
+    """The cos/sin members of a 50/50 flap/lag pair have equal shares; round-off of 1e-8 must not give
+    them different families (SHARE_DIGITS)."""
+    from h9.modes import largest_share
+
+    energy = np.array([[0.5 + 3e-9, 0.5 - 3e-9, 0.0], [0.5 - 3e-9, 0.5 + 3e-9, 0.0], [0.3, 0.7, 0.0]])
+    assert list(largest_share(energy)) == [0, 0, 1]
+
+
+def test_handover_prefers_a_branch_of_the_tracks_multiblade_class():
+    """Two lag tracks displaced onto flap branches take the lag branches of their own class, although
+    the collective one is nearer in frequency (CLASS_PENALTY); a pair of equal eigenvalues no longer
+    leaves that choice to round-off."""
+    from h9.sweep.tracking import handover
+
+    labels = ["5.L reactionless", "1.L collective", "9.F reactionless", "10.F collective"]
+    new_labels = ["9.F reactionless", "10.F collective", "5.L reactionless", "1.L collective"]
+    eigenvalues = 1j * np.array([91.45, 91.44, 88.0, 89.5])  # by frequency alone: 5.L -> 89.5 (collective)
+    branch = np.array([0, 1, 2, 3])  # every track's MAC branch has the other family
+    out = handover(labels, branch, new_labels, eigenvalues)
+    assert list(out) == [2, 3, 0, 1]
