@@ -61,8 +61,9 @@ mixes with the free-body modes), while distinct family or component mixes differ
 PEAK_RTOL = 1e-6
 """Shape components within this (relative) of the largest count as equally large (:func:`normalise`)."""
 
-Weights = list[tuple[float, np.ndarray]]
-"""(weight, n_rows x n_dof projection) pairs of a kinetic-energy form sum_w w |P x|_M^2."""
+Form = tuple[float, list[tuple[float, np.ndarray]], np.ndarray]
+"""One term w |P x|^2_{M_P} of a kinetic-energy form: (weight w, P as (coefficient, DOF indices) terms,
+P x = sum c x[idx], all of one length, and the mass block M_P)."""
 
 
 def zero_subspace(vec: np.ndarray) -> np.ndarray:
@@ -114,8 +115,8 @@ def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray)
     if vec.shape[1] == 0:
         return np.zeros(0, dtype=bool)
     a = np.abs(vec) ** 2
-    noise = np.sqrt(np.einsum("ik,ij,jk->k", a, K**2, a))
-    mass = np.real(np.einsum("ik,ij,jk->k", vec.conj(), M, vec))
+    noise = np.sqrt(np.sum(a * ((K * K) @ a), axis=0))
+    mass = np.real(np.sum(vec.conj() * (M @ vec), axis=0))
     return (np.abs(lam) < ZERO_RAD_S) | (np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise)
 
 
@@ -148,7 +149,7 @@ def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> t
     return lam, vec
 
 
-def split(M: np.ndarray, V: np.ndarray, forms: list[Weights]) -> np.ndarray:
+def split(M: np.ndarray, V: np.ndarray, forms: list[list[Form]]) -> np.ndarray:
     """Basis of span(V) that diagonalises ``forms[0]`` against V^H M V, its ties by ``forms[1]``, ..."""
     if not forms or V.shape[1] < 2:
         return V
@@ -161,13 +162,13 @@ def split(M: np.ndarray, V: np.ndarray, forms: list[Weights]) -> np.ndarray:
     return out
 
 
-def _diagonalise(M: np.ndarray, V: np.ndarray, weights: Weights) -> tuple[np.ndarray, np.ndarray]:
+def _diagonalise(M: np.ndarray, V: np.ndarray, forms: list[Form]) -> tuple[np.ndarray, np.ndarray]:
     """Basis of span(V) that diagonalises sum_w w (P V)^H M_P (P V) against V^H M V, and its values."""
-    G = V.conj().T @ (M @ V)
+    G = V.conj().T @ _times(M, V)
     W = np.zeros_like(G)
-    for w, (P, MP) in weights:
-        PV = P @ V
-        W += w * (PV.conj().T @ (MP @ PV))
+    for w, terms, MP in forms:
+        PV = sum(c * V[idx] for c, idx in terms)
+        W += w * (PV.conj().T @ _times(MP, PV))
     try:
         d, C = sla.eigh(0.5 * (W + W.conj().T), 0.5 * (G + G.conj().T))
     except np.linalg.LinAlgError:
@@ -175,29 +176,32 @@ def _diagonalise(M: np.ndarray, V: np.ndarray, weights: Weights) -> tuple[np.nda
     return V @ C, d
 
 
-def _selection(M: np.ndarray, sel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(P, M_P) of the DOFs ``sel``: P picks them, M_P is their block of M."""
+def _times(A: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """A V for real A and complex V without converting A to complex (a copy of the H9's M each time)."""
+    return A @ V.real + 1j * (A @ V.imag) if np.iscomplexobj(V) else A @ V
+
+
+def _selection(M: np.ndarray, weight: float, sel: np.ndarray) -> Form:
+    """The kinetic energy of the DOFs ``sel`` as a Form."""
     idx = np.flatnonzero(sel)
-    P = np.zeros((len(idx), M.shape[0]))
-    P[np.arange(len(idx)), idx] = 1.0
-    return P, M[np.ix_(idx, idx)]
+    return weight, [(1.0, idx)], M[np.ix_(idx, idx)]
 
 
-def family_forms(system: LinearSystem) -> list:
+def family_forms(system: LinearSystem) -> list[Form]:
     """Kinetic energy per DOF family, weighted 1 ... 6 in FAMILIES order."""
     fam = np.asarray(system.dof_family)
-    return [(float(w), _selection(system.M, fam == f)) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
+    return [_selection(system.M, float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
 
 
-def component_forms(system: LinearSystem) -> list:
+def component_forms(system: LinearSystem) -> list[Form]:
     """Kinetic energy per multiblade component of the blade DOFs, weighted 1, 2, ... in the order
     collective, cos 1, sin 1, cos 2, sin 2, ..., differential.
 
     Blade DOFs (``blade_index`` >= 0) are projected onto the orthonormal multiblade vectors
     sqrt(1/N), sqrt(2/N) cos(m psi_k), sqrt(2/N) sin(m psi_k), ..., sqrt(1/N) (-1)^k over the blades
     (psi_k = ``blade_azimuths_rad``) and measured with blade 1's mass block (a pure component has
-    share 1); an MBC system's
-    fixed-frame coordinates ``coll.*``, ``cyc1c.*``, ``cyc1s.*``, ... ``diff.*`` are selected by name.
+    share 1); an MBC system's fixed-frame coordinates ``coll.*``, ``cyc1c.*``, ``cyc1s.*``, ... ``diff.*``
+    are selected by name.
     """
     n = system.n_blades
     if n < 2:
@@ -207,7 +211,7 @@ def component_forms(system: LinearSystem) -> list:
         return _blade_components(system)
     names = _component_names(n)
     prefix = np.array([label.split(".", 1)[0] for label in system.dof_labels])
-    return [(float(w), _selection(system.M, prefix == name)) for w, name in enumerate(names, start=1)
+    return [_selection(system.M, float(w), prefix == name) for w, name in enumerate(names, start=1)
             if (prefix == name).any()]
 
 
@@ -218,34 +222,28 @@ def _component_names(n_blades: int) -> list[str]:
     return out + (["diff"] if n_blades % 2 == 0 else [])
 
 
-def _blade_components(system: LinearSystem) -> list:
+def _blade_components(system: LinearSystem) -> list[Form]:
     """Projections of the blade DOFs onto the multiblade components (see :func:`component_forms`)."""
     n = system.n_blades
     bi, bd = np.asarray(system.blade_index), np.asarray(system.blade_dof)
     psi = np.asarray(system.blade_azimuths_rad, float)
-    first = np.flatnonzero(bi == 0)
-    first = first[np.argsort(bd[first], kind="stable")]
-    row_of = {int(d): r for r, d in enumerate(bd[first])}
-    M1 = system.M[np.ix_(first, first)]
+    blades = []
+    for k in range(n):
+        idx = np.flatnonzero(bi == k)
+        blades.append(idx[np.argsort(bd[idx], kind="stable")])  # the same blade DOFs in the same order
+    M1 = system.M[np.ix_(blades[0], blades[0])]
     columns = [np.full(n, np.sqrt(1.0 / n))]
     for m in range(1, (n - 1) // 2 + 1):
         columns += [np.sqrt(2.0 / n) * np.cos(m * psi), np.sqrt(2.0 / n) * np.sin(m * psi)]
     if n % 2 == 0:
         columns.append(np.sqrt(1.0 / n) * np.cos(n // 2 * psi))
-    on_blade = np.flatnonzero(bi >= 0)
-    rows = np.array([row_of[int(d)] for d in bd[on_blade]])
-    out = []
-    for w, c in enumerate(columns, start=1):
-        P = np.zeros((len(first), system.n_dof))
-        P[rows, on_blade] = c[bi[on_blade]]
-        out.append((float(w), (P, M1)))
-    return out
+    return [(float(w), [(float(c[k]), blades[k]) for k in range(n)], M1) for w, c in enumerate(columns, start=1)]
 
 
-def blade_forms(system: LinearSystem) -> list:
+def blade_forms(system: LinearSystem) -> list[Form]:
     """Blade 1's kinetic energy (a last tie-breaker for rotors that are not symmetric)."""
     blade1 = np.asarray(system.blade_index) == 0
-    return [(1.0, _selection(system.M, blade1))] if blade1.any() else []
+    return [_selection(system.M, 1.0, blade1)] if blade1.any() else []
 
 
 def normalise(vec: np.ndarray) -> np.ndarray:
