@@ -27,6 +27,7 @@ from collections.abc import Callable, Iterator
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
 from h9.linear import FAMILIES, LinearSystem
 
@@ -61,7 +62,7 @@ mixes with the free-body modes), while distinct family or component mixes differ
 PEAK_RTOL = 1e-6
 """Shape components within this (relative) of the largest count as equally large (:func:`normalise`)."""
 
-Form = tuple[float, list[tuple[float, np.ndarray]], np.ndarray]
+Form = tuple[float, list[tuple[float, np.ndarray]], sp.csr_matrix]
 """One term w |P x|^2_{M_P} of a kinetic-energy form: (weight w, P as (coefficient, DOF indices) terms,
 P x = sum c x[idx], all of one length, and the mass block M_P)."""
 
@@ -115,8 +116,9 @@ def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray)
     if vec.shape[1] == 0:
         return np.zeros(0, dtype=bool)
     a = np.abs(vec) ** 2
-    noise = np.sqrt(np.sum(a * ((K * K) @ a), axis=0))
-    mass = np.real(np.sum(vec.conj() * (M @ vec), axis=0))
+    Ks = sp.csr_matrix(K)
+    noise = np.sqrt(np.sum(a * (Ks.multiply(Ks) @ a), axis=0))
+    mass = np.real(np.sum(vec.conj() * _times(sp.csr_matrix(M), vec), axis=0))
     return (np.abs(lam) < ZERO_RAD_S) | (np.abs(lam) ** 2 * np.where(mass > 0, mass, np.inf) <= NULL_DELTA * noise)
 
 
@@ -140,16 +142,19 @@ def canonical_basis(system: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> t
     """``lam`` and ``vec`` (sorted by frequency) with every degenerate cluster in its canonical basis
     (module docstring) and one eigenvalue, the cluster's mean."""
     lam, vec = lam.copy(), vec.copy()
-    forms = [family_forms(system), component_forms(system), blade_forms(system)]
+    runs_ = [(i, j) for i, j in degenerate_runs(lam) if j - i > 1]
+    if not runs_:
+        return lam, vec
+    M = sp.csr_matrix(system.M)  # FE mass matrices are sparse: M V costs nnz, not n^2
+    forms = [family_forms(M, system), component_forms(M, system), blade_forms(M, system)]
     forms = [f for f in forms if f]
-    for i, j in degenerate_runs(lam):
-        if j - i > 1:
-            vec[:, i:j] = split(system.M, vec[:, i:j], forms)
-            lam[i:j] = np.mean(lam[i:j])
+    for i, j in runs_:
+        vec[:, i:j] = split(M, vec[:, i:j], forms)
+        lam[i:j] = np.mean(lam[i:j])
     return lam, vec
 
 
-def split(M: np.ndarray, V: np.ndarray, forms: list[list[Form]]) -> np.ndarray:
+def split(M: sp.csr_matrix, V: np.ndarray, forms: list[list[Form]]) -> np.ndarray:
     """Basis of span(V) that diagonalises ``forms[0]`` against V^H M V, its ties by ``forms[1]``, ..."""
     if not forms or V.shape[1] < 2:
         return V
@@ -162,7 +167,7 @@ def split(M: np.ndarray, V: np.ndarray, forms: list[list[Form]]) -> np.ndarray:
     return out
 
 
-def _diagonalise(M: np.ndarray, V: np.ndarray, forms: list[Form]) -> tuple[np.ndarray, np.ndarray]:
+def _diagonalise(M: sp.csr_matrix, V: np.ndarray, forms: list[Form]) -> tuple[np.ndarray, np.ndarray]:
     """Basis of span(V) that diagonalises sum_w w (P V)^H M_P (P V) against V^H M V, and its values."""
     G = V.conj().T @ _times(M, V)
     W = np.zeros_like(G)
@@ -176,24 +181,24 @@ def _diagonalise(M: np.ndarray, V: np.ndarray, forms: list[Form]) -> tuple[np.nd
     return V @ C, d
 
 
-def _times(A: np.ndarray, V: np.ndarray) -> np.ndarray:
-    """A V for real A and complex V without converting A to complex (a copy of the H9's M each time)."""
+def _times(A: sp.csr_matrix, V: np.ndarray) -> np.ndarray:
+    """A V for real (sparse) A and complex V."""
     return A @ V.real + 1j * (A @ V.imag) if np.iscomplexobj(V) else A @ V
 
 
-def _selection(M: np.ndarray, weight: float, sel: np.ndarray) -> Form:
+def _selection(M: sp.csr_matrix, weight: float, sel: np.ndarray) -> Form:
     """The kinetic energy of the DOFs ``sel`` as a Form."""
     idx = np.flatnonzero(sel)
-    return weight, [(1.0, idx)], M[np.ix_(idx, idx)]
+    return weight, [(1.0, idx)], M[idx][:, idx]
 
 
-def family_forms(system: LinearSystem) -> list[Form]:
-    """Kinetic energy per DOF family, weighted 1 ... 6 in FAMILIES order."""
+def family_forms(M: sp.csr_matrix, system: LinearSystem) -> list[Form]:
+    """Kinetic energy per DOF family, weighted 1 ... 6 in FAMILIES order (M: ``system.M``, sparse)."""
     fam = np.asarray(system.dof_family)
-    return [_selection(system.M, float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
+    return [_selection(M, float(w), fam == f) for w, f in enumerate(FAMILIES, start=1) if (fam == f).any()]
 
 
-def component_forms(system: LinearSystem) -> list[Form]:
+def component_forms(M: sp.csr_matrix, system: LinearSystem) -> list[Form]:
     """Kinetic energy per multiblade component of the blade DOFs, weighted 1, 2, ... in the order
     collective, cos 1, sin 1, cos 2, sin 2, ..., differential.
 
@@ -208,10 +213,10 @@ def component_forms(system: LinearSystem) -> list[Form]:
         return []
     bi = np.asarray(system.blade_index)
     if (bi >= 0).any():
-        return _blade_components(system)
+        return _blade_components(M, system)
     names = _component_names(n)
     prefix = np.array([label.split(".", 1)[0] for label in system.dof_labels])
-    return [_selection(system.M, float(w), prefix == name) for w, name in enumerate(names, start=1)
+    return [_selection(M, float(w), prefix == name) for w, name in enumerate(names, start=1)
             if (prefix == name).any()]
 
 
@@ -222,7 +227,7 @@ def _component_names(n_blades: int) -> list[str]:
     return out + (["diff"] if n_blades % 2 == 0 else [])
 
 
-def _blade_components(system: LinearSystem) -> list[Form]:
+def _blade_components(M: sp.csr_matrix, system: LinearSystem) -> list[Form]:
     """Projections of the blade DOFs onto the multiblade components (see :func:`component_forms`)."""
     n = system.n_blades
     bi, bd = np.asarray(system.blade_index), np.asarray(system.blade_dof)
@@ -231,7 +236,7 @@ def _blade_components(system: LinearSystem) -> list[Form]:
     for k in range(n):
         idx = np.flatnonzero(bi == k)
         blades.append(idx[np.argsort(bd[idx], kind="stable")])  # the same blade DOFs in the same order
-    M1 = system.M[np.ix_(blades[0], blades[0])]
+    M1 = M[blades[0]][:, blades[0]]
     columns = [np.full(n, np.sqrt(1.0 / n))]
     for m in range(1, (n - 1) // 2 + 1):
         columns += [np.sqrt(2.0 / n) * np.cos(m * psi), np.sqrt(2.0 / n) * np.sin(m * psi)]
@@ -240,10 +245,10 @@ def _blade_components(system: LinearSystem) -> list[Form]:
     return [(float(w), [(float(c[k]), blades[k]) for k in range(n)], M1) for w, c in enumerate(columns, start=1)]
 
 
-def blade_forms(system: LinearSystem) -> list[Form]:
+def blade_forms(M: sp.csr_matrix, system: LinearSystem) -> list[Form]:
     """Blade 1's kinetic energy (a last tie-breaker for rotors that are not symmetric)."""
     blade1 = np.asarray(system.blade_index) == 0
-    return [_selection(system.M, 1.0, blade1)] if blade1.any() else []
+    return [_selection(M, 1.0, blade1)] if blade1.any() else []
 
 
 def normalise(vec: np.ndarray) -> np.ndarray:
