@@ -98,14 +98,20 @@ def degenerate_runs(lam: np.ndarray) -> Iterator[tuple[int, int]]:
     CLUSTER_RTOL |lambda| + LOW_RAD_S^2 / |lambda| (rad/s; |lambda| at least LOW_RAD_S). The second
     term is the round-off floor of low modes, which splits the H9's lag-hinge pairs at 0.02 Hz by 3e-4
     relative under a 1e-13 perturbation. Zero modes (lambda exactly 0) form a cluster of their own."""
-    size = np.maximum(np.abs(lam), LOW_RAD_S)
-    tol = CLUSTER_RTOL * size + LOW_RAD_S**2 / size
+    tol = _equal_tolerance(np.abs(lam))
     zero = lam == 0
 
     def close(a: int, b: int) -> bool:
         return bool(zero[a] == zero[b] and abs(lam[b] - lam[a]) <= tol[a])
 
     return runs(len(lam), close)
+
+
+def _equal_tolerance(size: np.ndarray) -> np.ndarray:
+    """How close (rad/s) eigenvalues of magnitude ``size`` count as equal: CLUSTER_RTOL |lambda| +
+    LOW_RAD_S^2 / |lambda|, |lambda| at least LOW_RAD_S (:func:`degenerate_runs`, :func:`frequency_order`)."""
+    size = np.maximum(size, LOW_RAD_S)
+    return CLUSTER_RTOL * size + LOW_RAD_S**2 / size
 
 
 def null_columns(lam: np.ndarray, vec: np.ndarray, M: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -128,8 +134,7 @@ def frequency_order(lam: np.ndarray) -> np.ndarray:
     first (a +-Re pair of the exact H9 has frequencies equal to 1e-10, so round-off ordered it)."""
     order = np.lexsort((np.abs(lam), np.abs(lam.imag)))
     f = np.abs(lam.imag[order])
-    size = np.maximum(f, LOW_RAD_S)
-    tol = CLUSTER_RTOL * size + LOW_RAD_S**2 / size
+    tol = _equal_tolerance(f)
     out = order.copy()
     for i, j in runs(len(order), lambda a, b: f[b] - f[a] <= tol[a]):
         if j - i > 1:
