@@ -97,6 +97,8 @@ class BladeConfig:
 
     Positions are radial distances from the rotation axis in m. A hinge or bearing set to
     ``None`` (left out of the file) is absent; a blade without hinges is clamped at x = 0.
+    In a model file every number but those in :attr:`COMMON` may be a list with one value per
+    blade (:attr:`ModelConfig.blades`).
     """
 
     length_m: float = _positive(doc="radius of the blade tip from the rotation axis")
@@ -124,6 +126,20 @@ class BladeConfig:
         "mass (GYRBLAD's and the FEM side's discretisation, frequencies (beta h)^2/24 high) or the "
         "converged beam",
     )
+    lag_damper_nms_rad: float = _nonneg(0.0, doc="linear viscous damper about the lag hinge axis (N m s/rad)")
+    structural_damping_ratio: float = _nonneg(
+        0.0,
+        doc="stiffness-proportional structural damping D = beta K_elastic, beta fixed so that the blade's "
+        "first non-rotating elastic flap mode has this damping ratio",
+    )
+
+    COMMON: typing.ClassVar[frozenset[str]] = frozenset({
+        "length_m", "root_stiff_end_m", "flap_hinge_m", "lag_hinge_m", "pitch_bearing_m", "n_elements",
+        "n_segments", "tension", "chain_torsion"})
+    """Fields that cannot vary per blade (:data:`PER_BLADE_SECTIONS`)."""
+    COMMON_REASON: typing.ClassVar[str] = (
+        "the blade layout (length, hinges, bearing, stiff-root end, mesh, tension and torsion models) is "
+        "common to all blades, so that every blade has the same DOFs")
 
     @property
     def area_m2(self) -> float:
@@ -182,6 +198,12 @@ class BladeConfig:
                     key=key,
                 )
             last_key, last = key, x
+        if self.lag_damper_nms_rad > 0 and self.lag_hinge_m is None:
+            raise ConfigError("needs a lag hinge (blade.lag_hinge_m): this blade has none", file=file,
+                              key="blade.lag_damper_nms_rad")
+        if self.structural_damping_ratio >= 1.0:
+            raise ConfigError(f"must be below 1 (a damping ratio; 0.01-0.05 is usual), got "
+                              f"{self.structural_damping_ratio:g}", file=file, key="blade.structural_damping_ratio")
         if self.root_stiff_end_m >= self.length_m:
             raise ConfigError(
                 f"must be shorter than the blade ({self.length_m:g} m), got {self.root_stiff_end_m:g}",
@@ -218,7 +240,8 @@ class BladeConfig:
 
 @dataclass(frozen=True)
 class RigidBladeConfig:
-    """Rigid lag-hinged blade for ground-resonance models (Coleman)."""
+    """Rigid lag-hinged blade for ground-resonance models (Coleman). In a model file every field may be a
+    list with one value per blade (:attr:`ModelConfig.rigid_blades`)."""
 
     mass_kg: float = _positive()
     first_moment_kg_m: float = _positive(doc="static moment about the lag hinge, S = m r_cg")
@@ -287,10 +310,18 @@ class SuspensionConfig:
     point_m: Vec3 = _any((0.0, 0.0, -2.0), doc="suspension point (lower end of the rigid shaft)")
     orthotropic_hz: Vec6 = _positive((1.0, 2.0, 3.0, 4.0, 5.0, 6.0), doc="u v w alpha beta gamma")
     isotropic_hz: Vec6 = _positive((2.0, 2.0, 3.0, 4.0, 4.0, 5.0), doc="u v w alpha beta gamma")
+    damping_ratio: float | Vec6 = _nonneg(
+        0.0, doc="zeta_i, one for all six or u v w alpha beta gamma: dampers d_i = 2 zeta_i m_i (2 pi f_s c^_i)")
 
     @property
     def normalised_hz(self) -> Vec6:
         return self.orthotropic_hz if self.kind == "orthotropic" else self.isotropic_hz
+
+    @property
+    def damping_ratios(self) -> Vec6:
+        """zeta_i of the six suspension dampers (u v w alpha beta gamma)."""
+        z = self.damping_ratio
+        return z if isinstance(z, tuple) else (z,) * 6  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -342,7 +373,36 @@ class ModelConfig:
     suspension: SuspensionConfig | None = None
     tail_rotor: TailRotorConfig | None = None
     hub_support: HubSupportConfig | None = None
+    per_blade: tuple[tuple[str, tuple[float, ...]], ...] = ()
+    """Per-blade values given as lists, ``(("blade.density_kg_m3", (2796.0, ..., 2850.0)), ...)``; ``blade`` and
+    ``rigid_blade`` hold blade 1's values, :attr:`blades` and :attr:`rigid_blades` every blade's."""
     source: str | None = field(default=None, compare=False)
+
+    def _each_blade(self, section: str) -> tuple[Any, ...]:
+        base = getattr(self, section)
+        if base is None:
+            return ()
+        lists = {key.split(".", 1)[1]: values for key, values in self.per_blade if key.startswith(section + ".")}
+        if not lists:
+            return (base,) * self.rotor.n_blades
+        return tuple(dataclasses.replace(base, **{name: v[k] for name, v in lists.items()})
+                     for k in range(self.rotor.n_blades))
+
+    @property
+    def blades(self) -> tuple[BladeConfig, ...]:
+        """Every blade's elastic-blade properties, blade 1 first (empty without ``[blade]``)."""
+        return self._each_blade("blade")
+
+    @property
+    def rigid_blades(self) -> tuple[RigidBladeConfig, ...]:
+        """Every blade's rigid-blade properties, blade 1 first (empty without ``[rigid_blade]``)."""
+        return self._each_blade("rigid_blade")
+
+    @property
+    def identical_blades(self) -> bool:
+        """All blades alike (scalars, or lists with equal entries): the rotor is symmetric."""
+        blades = self.blades or self.rigid_blades
+        return all(b == blades[0] for b in blades)
 
     @property
     def kind(self) -> Literal["blade", "helicopter", "ground_resonance"]:
@@ -356,6 +416,9 @@ class ModelConfig:
         """Copy with dotted-key overrides, e.g. ``cfg.replace(**{"rotor.pitch_deg": 30})``."""
         return apply_overrides(self, overrides)
 
+
+PER_BLADE_SECTIONS = ("blade", "rigid_blade")
+"""Sections whose numbers may be lists, one value per blade (blade 1 first)."""
 
 SECTIONS: dict[str, type] = {
     "blade": BladeConfig,
@@ -395,6 +458,9 @@ def _coerce(value: Any, tp: Any, key: str, file: str | None) -> Any:
     origin = typing.get_origin(tp)
     if origin in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
+        sequences = [a for a in args if typing.get_origin(a) is tuple]
+        if isinstance(value, list | tuple) and sequences:  # float | Vec6: a list takes the tuple form
+            return _coerce(value, sequences[0], key, file)
         return _coerce(value, args[0], key, file)
     if origin is Literal:
         if value not in typing.get_args(tp):
@@ -440,7 +506,10 @@ def _check_sign(value: Any, kind: str, key: str, file: str | None) -> None:
             raise ConfigError(f"must not be negative, got {v:g}", file=file, key=key)
 
 
-def _build_section(cls: type, data: Any, section: str, file: str | None) -> Any:
+def _build_section(cls: type, data: Any, section: str, file: str | None,
+                   per_blade: dict[str, tuple[float, ...]] | None = None) -> Any:
+    """The section object. For a per-blade section (``per_blade`` given) a list of numbers is taken as one
+    value per blade: the object gets blade 1's value, ``per_blade`` collects the lists by dotted key."""
     if not isinstance(data, dict):
         raise ConfigError(f"must be a table ([{section}]), got {data!r}", file=file, key=section)
     hints = typing.get_type_hints(cls)
@@ -455,13 +524,35 @@ def _build_section(cls: type, data: Any, section: str, file: str | None) -> Any:
             if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
                 raise ConfigError("is required but missing", file=file, key=key)
             continue
-        value = _coerce(data[name], hints[name], key, file)
+        raw = data[name]
+        if per_blade is not None and isinstance(raw, list | tuple):
+            values = _per_blade_values(cls, name, raw, hints[name], key, file)
+            for i, v in enumerate(values):
+                _check_sign(v, f.metadata.get("check", "any"), f"{key}[{i}]", file)
+            per_blade[key] = values
+            raw = values[0]
+        value = _coerce(raw, hints[name], key, file)
         _check_sign(value, f.metadata.get("check", "any"), key, file)
         kwargs[name] = value
     obj = cls(**kwargs)
     if hasattr(obj, "validate"):
         obj.validate(file)
     return obj
+
+
+def _per_blade_values(cls: type, name: str, raw: Sequence[Any], tp: Any, key: str,
+                      file: str | None) -> tuple[float, ...]:
+    """A per-blade list of numbers (floats), or a ConfigError for a field that is common to all blades."""
+    if name in getattr(cls, "COMMON", ()):
+        raise ConfigError(f"cannot vary per blade: {cls.COMMON_REASON}; give one value, got {list(raw)!r}",
+                          file=file, key=key)
+    if tp is not float:
+        raise ConfigError(f"cannot vary per blade (only numbers can); give one value, got {list(raw)!r}",
+                          file=file, key=key)
+    if not raw:
+        raise ConfigError("is an empty list; give a number or one number per blade (blade 1 first)",
+                          file=file, key=key)
+    return tuple(_coerce(v, float, f"{key}[{i}]", file) for i, v in enumerate(raw))
 
 
 def from_dict(data: dict[str, Any], source: str | None = None) -> ModelConfig:
@@ -473,10 +564,28 @@ def from_dict(data: dict[str, Any], source: str | None = None) -> ModelConfig:
     name = data.get("name", Path(source).stem if source else "model")
     if not isinstance(name, str):
         raise ConfigError(f"must be a string, got {name!r}", file=source, key="name")
-    sections = {s: _build_section(cls, data[s], s, source) for s, cls in SECTIONS.items() if s in data}
-    cfg = ModelConfig(name=name, source=source, **sections)
+    per_blade: dict[str, tuple[float, ...]] = {}
+    sections = {s: _build_section(cls, data[s], s, source, per_blade if s in PER_BLADE_SECTIONS else None)
+                for s, cls in SECTIONS.items() if s in data}
+    cfg = ModelConfig(name=name, source=source, per_blade=tuple(per_blade.items()), **sections)
     _validate_model(cfg, source)
     return cfg
+
+
+def _validate_blades(cfg: ModelConfig, file: str | None) -> None:
+    """Per-blade lists: one value per blade, and every blade valid on its own."""
+    n = cfg.rotor.n_blades
+    for key, values in cfg.per_blade:
+        if len(values) != n:
+            raise ConfigError(f"has {len(values)} values but rotor.n_blades = {n}: give one value per blade "
+                              "(blade 1 first) or a single number for all", file=file, key=key)
+    if not cfg.per_blade:
+        return
+    for k, blade in enumerate(cfg.blades or cfg.rigid_blades):
+        try:
+            blade.validate(file)
+        except ConfigError as err:
+            raise ConfigError(f"blade {k + 1}: {err.detail}", file=file, key=err.key) from None
 
 
 def _validate_model(cfg: ModelConfig, file: str | None) -> None:
@@ -490,6 +599,7 @@ def _validate_model(cfg: ModelConfig, file: str | None) -> None:
         for s in ("suspension", "tail_rotor"):
             if getattr(cfg, s) is not None:
                 raise ConfigError(f"[{s}] needs a [fuselage] section", file=file, key=s)
+    _validate_blades(cfg, file)
     if cfg.blade is not None:
         n_blades = cfg.rotor.n_blades
         for name, n in (("n_elements", cfg.blade.n_elements), ("n_segments", cfg.blade.n_segments)):
@@ -590,9 +700,8 @@ def implausible(cfg: ModelConfig, overrides: dict[str, Any] | None = None) -> li
         if 0 < abs(deg) < RADIAN_LIKE_DEG:
             note(f"rotor.{name}", f"{deg:g} deg looks like radians ({deg:g} rad = {math.degrees(deg):.1f} deg); "
                                   "the key is in degrees")
-    if cfg.blade is not None:
-        for name in ("youngs_modulus_pa", "shear_modulus_pa"):
-            pa = getattr(cfg.blade, name)
+    for name in ("youngs_modulus_pa", "shear_modulus_pa"):
+        for pa in sorted({getattr(b, name) for b in cfg.blades})[:1]:
             if pa < MIN_MODULUS_PA:
                 note(f"blade.{name}", f"{pa:g} Pa is softer than any structural material (aluminium 7.2e10 "
                                       "Pa): did you give GPa?")
@@ -622,8 +731,7 @@ def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--sp
     n = float(max(speeds_hz))
     radius = tip_radius_m(cfg)
     tip = 2.0 * math.pi * n * radius
-    b = cfg.blade
-    if b is not None:
+    for b in cfg.blades:
         strain = b.density_kg_m3 * tip**2 / (2.0 * b.youngs_modulus_pa)
         if strain > MAX_CENTRIFUGAL_STRAIN:
             raise ConfigError(f"cannot turn at {flag} {n:g} Hz: centrifugal strain rho (2 pi n R)^2 / (2 E) = "
@@ -672,6 +780,9 @@ def to_dict(cfg: ModelConfig) -> dict[str, Any]:
             continue
         out[s] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in dataclasses.asdict(sec).items()
                   if v is not None}
+    for key, values in cfg.per_blade:
+        section, name = key.split(".")
+        out[section][name] = list(values)
     return out
 
 

@@ -308,3 +308,70 @@ def test_rotor_speeds_rad_s_warns_and_impossible_strain_is_an_error():
         assert err.value.key == "blade" and "h9.toml" in str(err.value)
     with pytest.raises(config.ConfigError, match="centrifugal strain"):
         config.check_speeds(cfg, [360.0])
+
+
+# ---- per-blade values and damping keys (issue 14) ---------------------------------------------------------
+
+
+def test_per_blade_lists_give_every_blade_its_value():
+    cfg = config.load("h9", {"blade.density_kg_m3": [2796, 2796, 2796, 2796, 2850],
+                             "blade.lag_damper_nms_rad": [2000, 2000, 2000, 2000, 0]})
+    assert [b.density_kg_m3 for b in cfg.blades] == [2796.0] * 4 + [2850.0]
+    assert [b.lag_damper_nms_rad for b in cfg.blades] == [2000.0] * 4 + [0.0]
+    assert cfg.blade == cfg.blades[0] and not cfg.identical_blades
+    # the lists survive a round trip and a later --set of a scalar replaces one of them
+    assert config.from_dict(config.to_dict(cfg), cfg.source) == cfg
+    scalar = cfg.replace(**{"blade.density_kg_m3": 2796})
+    assert [key for key, _ in scalar.per_blade] == ["blade.lag_damper_nms_rad"]
+
+
+def test_equal_list_entries_are_the_scalar_blade():
+    listed = config.load("h9", {"blade.density_kg_m3": [2796.0] * 5})
+    plain = config.load("h9")
+    assert listed.identical_blades and listed.blades == plain.blades
+    rigid = config.load("ground_resonance", {"rigid_blade.lag_damping_nms_rad": [3000.0] * 5})
+    assert rigid.identical_blades and rigid.rigid_blades == config.load("ground_resonance").rigid_blades
+    one_out = config.load("ground_resonance", {"rigid_blade.lag_damping_nms_rad": [4067.5] * 4 + [0]})
+    assert [b.lag_damping_nms_rad for b in one_out.rigid_blades] == [4067.5] * 4 + [0.0]
+    assert not one_out.identical_blades
+
+
+@pytest.mark.parametrize("key, value, fragment", [
+    ("blade.density_kg_m3", [2796, 2850], "has 2 values but rotor.n_blades = 5"),
+    ("blade.n_elements", [32] * 5, "cannot vary per blade"),
+    ("blade.tension", ["exact"] * 5, "cannot vary per blade"),
+    ("blade.lag_hinge_m", [0.5] * 5, "cannot vary per blade"),
+    ("blade.density_kg_m3", [], "empty list"),
+    ("blade.density_kg_m3", [2796, 2796, -1, 2796, 2796], "must be positive"),
+    ("blade.lag_damper_nms_rad", [0, 0, 0, 0, "x"], "must be a number"),
+    ("blade.structural_damping_ratio", 1.5, "must be below 1"),
+    ("suspension.damping_ratio", [0.1, 0.2], "list of 6 numbers"),
+    ("suspension.damping_ratio", -0.1, "must not be negative"),
+])
+def test_bad_per_blade_and_damping_values_name_the_key(key, value, fragment):
+    with pytest.raises(config.ConfigError) as err:
+        config.load("h9", {key: value})
+    assert key.split("[")[0] in str(err.value) and fragment in str(err.value) and "h9.toml" in str(err.value)
+
+
+def test_per_blade_checks_each_blade_and_the_blade_count():
+    with pytest.raises(config.ConfigError, match=r"blade 3: first moment\^2 exceeds"):
+        config.load("ground_resonance", {"rigid_blade.first_moment_kg_m": [210, 210, 300, 210, 210]})
+    with pytest.raises(config.ConfigError, match="rigid_blade.mass_kg on .*: has 5 values but rotor.n_blades = 4"):
+        config.load("ground_resonance", {"rigid_blade.mass_kg": [60.0] * 5, "rotor.n_blades": 4})
+    with pytest.raises(config.ConfigError, match="blade.lag_damper_nms_rad: needs a lag hinge"):
+        config.load("blade_clamped", {"blade.lag_damper_nms_rad": 100.0})
+
+
+def test_cli_wrong_per_blade_list_exits_2_naming_key_and_file(capsys):
+    code = main(["modes", "ground_resonance", "--set", "rigid_blade.lag_damping_nms_rad=[1,2,3]"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "rigid_blade.lag_damping_nms_rad" in err and "ground_resonance.toml" in err
+
+
+def test_suspension_damping_scalar_or_six():
+    assert config.load("h9", {"suspension.damping_ratio": 0.02}).suspension.damping_ratios == (0.02,) * 6
+    six = (0.01, 0.02, 0.03, 0.04, 0.05, 0.06)
+    assert config.load("h9", {"suspension.damping_ratio": list(six)}).suspension.damping_ratios == six
+    assert config.load("h9").suspension.damping_ratios == (0.0,) * 6
