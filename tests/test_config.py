@@ -359,7 +359,7 @@ def test_per_blade_checks_each_blade_and_the_blade_count():
         config.load("ground_resonance", {"rigid_blade.first_moment_kg_m": [210, 210, 300, 210, 210]})
     with pytest.raises(config.ConfigError, match="rigid_blade.mass_kg on .*: has 5 values but rotor.n_blades = 4"):
         config.load("ground_resonance", {"rigid_blade.mass_kg": [60.0] * 5, "rotor.n_blades": 4})
-    with pytest.raises(config.ConfigError, match="blade.lag_damper_nms_rad: needs a lag hinge"):
+    with pytest.raises(config.ConfigError, match="blade.lag_damper_nms_rad on .*: needs a lag hinge"):
         config.load("blade_clamped", {"blade.lag_damper_nms_rad": 100.0})
 
 
