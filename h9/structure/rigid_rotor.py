@@ -91,4 +91,4 @@ def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     n = cfg.rotor.n_blades
     psi1 = math.radians(cfg.rotor.azimuth_deg)
     azimuths = [psi1 + 2.0 * math.pi * k / n for k in range(n)]
-    return coleman_system([cfg.rigid_blade] * n, cfg.hub_support, 2.0 * math.pi * speed_hz, azimuths, cfg.name)
+    return coleman_system(cfg.rigid_blades, cfg.hub_support, 2.0 * math.pi * speed_hz, azimuths, cfg.name)
