@@ -2,7 +2,9 @@
 
 Every subcommand is a thin layer over the Python API. Bad input (configuration, arguments) prints one
 line ``h9: error: ...`` to stderr and exits with 2. Implausible input (:class:`h9.config.PlausibilityWarning`)
-prints ``h9: warning: ...`` to stderr and goes into JSON output under ``"warnings"``.
+and results that are no answer to the usual question (:class:`h9.analysis.errors.AnalysisWarning`, e.g. the
+frozen damping of a two-bladed rotor on a moving hub) print ``h9: warning: ...`` to stderr and go into JSON
+output (and a sweep's campbell.json) under ``"warnings"``.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from threadpoolctl import threadpool_limits
 
 from h9 import __version__, config
 from h9.analysis import ANALYSES, FRAMES
-from h9.analysis.errors import NotApplicable
+from h9.analysis.errors import AnalysisWarning, NotApplicable
 from h9.build import METHODS
 from h9.linear import NotFinite
 from h9.modes import LABEL_RULES
@@ -46,14 +48,17 @@ class UsageError(Exception):
     """Bad command-line input; reported as one line, exit code 2."""
 
 
+SHOWN_WARNINGS: tuple[type[Warning], ...] = (config.PlausibilityWarning, AnalysisWarning)
+"""The warnings the CLI reports as ``h9: warning: ...`` (others keep Python's default display)."""
+
 _WARNINGS: list[str] = []
-"""The plausibility warnings of the running command, in order, each once (:func:`main` resets them)."""
+"""The shown warnings of the running command, in order, each once (:func:`main` resets them)."""
 
 
 def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
                   file: Any = None, line: str | None = None) -> None:
-    """``warnings.showwarning`` of the CLI: plausibility warnings once each as ``h9: warning: ...`` on stderr."""
-    if not issubclass(category, config.PlausibilityWarning):
+    """``warnings.showwarning`` of the CLI: SHOWN_WARNINGS once each as ``h9: warning: ...`` on stderr."""
+    if not issubclass(category, SHOWN_WARNINGS):
         _default_show_warning(message, category, filename, lineno, file, line)
     elif str(message) not in _WARNINGS:
         _WARNINGS.append(str(message))
@@ -305,7 +310,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     finally:
         if scheduler is not None:
             scheduler.close()
-    fan.meta["warnings"] = with_warnings({})["warnings"]  # plausibility (issue 13) into campbell.json
+    fan.meta["warnings"] = with_warnings({})["warnings"]  # plausibility and analysis warnings into campbell.json
     paths = [*sweep.write(fan, out), *sweep.write_pngs(fan, out, operating_hz=args.operating_speed, fmax=args.fmax)]
     p = fan.meta["points"]
     print(f"{len(speeds)} speeds x {len(cases)} case(s): {p['computed']} points computed, {p['cached']} from the "
@@ -509,7 +514,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if extra:  # argparse would name the top-level parser ("h9"), not the subcommand
             raise UsageError(f"h9 {args.command}: unrecognized arguments: {' '.join(extra)}")
         with threadpool_limits(1, user_api="blas"), warnings.catch_warnings():  # BLAS: processes parallelise
-            warnings.simplefilter("always", config.PlausibilityWarning)  # once each per command: _show_warning
+            for category in SHOWN_WARNINGS:  # once each per command: _show_warning
+                warnings.simplefilter("always", category)
             warnings.showwarning = _show_warning
             return args.func(args)
     except (UsageError, config.ConfigError) as err:

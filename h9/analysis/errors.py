@@ -1,5 +1,12 @@
-"""The one error an analysis raises when it does not apply to a system (not a bug: a wrong choice)."""
+"""What an analysis says when it does not fit a system: an error where it cannot run (a wrong choice, not a
+bug), a warning where it runs but its answer is not the one asked for."""
 
 
 class NotApplicable(ValueError):
     """The analysis cannot be used on this system (MBC on one blade, Floquet at rest or on too many states ...)."""
+
+
+class AnalysisWarning(UserWarning):
+    """The analysis ran, but its result is no answer to the usual question (the frozen damping of a rotor on
+    a moving hub that MBC cannot make time-invariant). The command line prints it as ``h9: warning: ...``
+    and adds it to JSON output under ``"warnings"``."""

@@ -131,7 +131,7 @@ def monodromy(periodic: PeriodicSystem, n_steps: int | None = None, n_samples: i
 
 def _coordinates(system: LinearSystem, frame: Frame, psi: np.ndarray) -> list[np.ndarray] | None:
     """Per sample time, the inverse multiblade transform (fixed frame), or None (mixed coordinates)."""
-    if frame == "rotating" or mbc.unsuitable(system):
+    if frame == "rotating" or mbc.transform_unsuitable(system):
         return None
     out = []
     for p in psi:

@@ -10,8 +10,10 @@ T' = dT/dpsi the equations M q'' + D q' + K q = 0 become
   M_z = T^T M T,   D_z = T^T (D T + 2 Omega M T'),   K_z = T^T (K T + Omega D T' + Omega^2 M T''),
 
 time-invariant for identical, equally spaced blades even with an anisotropic fixed frame. Their
-eigenvalues are the Floquet exponents with fixed-frame frequencies. Fixed-frame DOFs keep their
-labels; blade DOF ``b{k}.REST`` becomes ``coll.REST``, ``cyc{m}c.REST``, ``cyc{m}s.REST`` or ``diff.REST``.
+eigenvalues are the Floquet exponents with fixed-frame frequencies. For dissimilar blades they stay
+periodic, so a system whose ``meta["identical_blades"]`` is False is refused (Floquet applies).
+Fixed-frame DOFs keep their labels; blade DOF ``b{k}.REST`` becomes ``coll.REST``, ``cyc{m}c.REST``,
+``cyc{m}s.REST`` or ``diff.REST``.
 """
 
 from __future__ import annotations
@@ -60,8 +62,23 @@ def coleman_columns(azimuths_rad: np.ndarray, derivative: int = 0) -> np.ndarray
     return np.column_stack(cols)
 
 
+DISSIMILAR = ("MBC is exact only for identical blades, and this rotor's blades differ: use floquet "
+              "(--analysis floquet)")
+"""Why MBC refuses a rotor whose ``meta["identical_blades"]`` is False (one line)."""
+
+
 def unsuitable(system: LinearSystem) -> str | None:
-    """Why the multiblade transform cannot be built for ``system`` (None: it can)."""
+    """Why the MBC analysis does not apply to ``system`` (None: it does): the transform cannot be built
+    (:func:`transform_unsuitable`), or the blades are not identical (``meta["identical_blades"]`` False:
+    the multiblade system would still be periodic)."""
+    reason = transform_unsuitable(system)
+    if reason is None and system.meta.get("identical_blades") is False:
+        return DISSIMILAR
+    return reason
+
+
+def transform_unsuitable(system: LinearSystem) -> str | None:
+    """Why the multiblade transform cannot be built for ``system`` (None: it can; identical blades or not)."""
     n = system.n_blades
     if n < 3:
         return (f"the multiblade transform needs >= 3 blades, this system has {n}; use floquet "
@@ -81,7 +98,7 @@ def unsuitable(system: LinearSystem) -> str | None:
 
 def transform(system: LinearSystem, derivative: int = 0) -> sp.csr_matrix:
     """The sparse n_dof x n_dof matrix d^j T / dpsi^j (q = T z) at the system's azimuths."""
-    reason = unsuitable(system)
+    reason = transform_unsuitable(system)
     if reason:
         raise NotApplicable(reason)
     n = system.n_dof
@@ -137,14 +154,18 @@ def time_variance(system: LinearSystem, other: LinearSystem) -> float:
 def mbc_system(system: LinearSystem, check: bool = True) -> LinearSystem:
     """The time-invariant multiblade system of ``system`` (see module docstring).
 
-    With ``check`` and a system that has ``at_azimuth``, the transform is repeated at another
-    instant; if the matrices change by more than TIME_VARIANCE_TOL (dissimilar blades, blades
-    whose coefficients depend on the azimuth in a way MBC cannot remove, or an ``at_azimuth`` that
-    does not rebuild this system) it raises NotApplicable (a subclass of ValueError), as it does
-    where the transform cannot be built (:func:`unsuitable`). Without ``at_azimuth`` (e.g. after
-    :meth:`LinearSystem.with_matrices`) the check is skipped. The measured variance is in
-    ``meta["mbc_time_variance"]`` (NaN if not checked).
+    With ``check`` it raises NotApplicable (a subclass of ValueError) where MBC does not apply
+    (:func:`unsuitable`: the transform cannot be built, or ``meta["identical_blades"]`` is False), and
+    for a system that has ``at_azimuth`` the transform is repeated at another instant: if the matrices
+    change by more than TIME_VARIANCE_TOL (dissimilar blades that do not say so, blades whose
+    coefficients depend on the azimuth in a way MBC cannot remove, or an ``at_azimuth`` that does not
+    rebuild this system) it raises NotApplicable too. Without ``at_azimuth`` (e.g. after
+    :meth:`LinearSystem.with_matrices`) that check is skipped. The measured variance is in
+    ``meta["mbc_time_variance"]`` (NaN if not checked). ``check=False`` only builds the transform
+    (:func:`transform_unsuitable`), for any blades.
     """
+    if check and (reason := unsuitable(system)):
+        raise NotApplicable(reason)
     Mz, Dz, Kz = _matrices(system)
     variance = float("nan")
     if check and system.at_azimuth is not None:

@@ -37,7 +37,7 @@ class Cache:
                 modes = Modes(d["eigenvalues"], d["shapes"], d["family_energy"],
                               tuple(str(s) for s in d["labels"]))
                 return PointResult(float(d["speed_hz"]), modes, tuple(str(s) for s in d["rotor_class"]),
-                                   bool(d["shortcut"]))
+                                   bool(d["shortcut"]), tuple(str(s) for s in d["warnings"]))
         except (OSError, ValueError, KeyError):
             return None
 
@@ -47,5 +47,6 @@ class Cache:
         m = result.modes
         np.savez(tmp, speed_hz=result.speed_hz, eigenvalues=m.eigenvalues, shapes=m.shapes,
                  family_energy=m.family_energy, labels=np.array(m.labels, dtype=str),
-                 rotor_class=np.array(result.rotor_class, dtype=str), shortcut=result.shortcut)
+                 rotor_class=np.array(result.rotor_class, dtype=str), shortcut=result.shortcut,
+                 warnings=np.array(result.warnings, dtype=str))
         os.replace(tmp, self.path(key))

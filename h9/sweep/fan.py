@@ -19,6 +19,7 @@ import csv
 import json
 import platform
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,7 +30,8 @@ from threadpoolctl import threadpool_limits
 
 import h9
 from h9 import config
-from h9.analysis.errors import NotApplicable
+from h9.analysis import mbc
+from h9.analysis.errors import AnalysisWarning, NotApplicable
 from h9.config import ModelConfig
 from h9.modes import check_label_rule, label_modes
 from h9.sweep.cache import Cache
@@ -220,6 +222,10 @@ def campbell(
     branches at veerings (``label``), or one continuous branch (``shape``). ``labels`` is the rule of
     the rows' ``label`` column (:data:`h9.modes.LABEL_RULES`, as ``h9 modes --labels``). ``blade_modes`` reduces
     every blade to that many hub-fixed modes before the analysis (Floquet on the H9).
+
+    MBC on a case with dissimilar blades is refused (NotApplicable) before any point runs. The
+    analysis warnings of the points (:class:`h9.analysis.errors.AnalysisWarning`, raised in the
+    workers) are warned again here, each once, and listed in ``meta["warnings"]``.
     """
     t0 = time.perf_counter()
     builder = builder or default_builder(method)
@@ -229,10 +235,12 @@ def campbell(
     check_label_rule(labels)  # before the sweep, not when the rows are written
     if blade_modes is not None and analysis == "mbc":
         raise NotApplicable("blade_modes (--blade-modes) is for frozen and Floquet sweeps; MBC runs on the full system")
+    cfgs = [cfg.replace(**case.overrides) if case.overrides else cfg for case in cases]
+    if analysis == "mbc" and not all(c.identical_blades for c in cfgs):
+        raise NotApplicable(mbc.DISSIMILAR)  # as every point would, but before the sweep starts
     min_step = (np.min(np.diff(requested)) if len(requested) > 1 else 1.0) / 2**refine
     cache = Cache(cache_dir) if cache_dir is not None else None
     fingerprint = code_fingerprint()
-    cfgs = [cfg.replace(**case.overrides) if case.overrides else cfg for case in cases]
     stats = RunStats()
 
     def task(c: ModelConfig, s: float) -> PointTask:
@@ -253,6 +261,9 @@ def campbell(
                for tr in tracks]
         if not any(new):
             break
+    notes = list(dict.fromkeys(w for pts in points for s in sorted(pts) for w in pts[s].warnings))
+    for note in notes:
+        warnings.warn(note, AnalysisWarning, stacklevel=2)
     fans = []
     for k, case in enumerate(cases):
         pts = [points[k][s] for s in sorted(points[k])]
@@ -268,7 +279,7 @@ def campbell(
                    "refinement": int(sum(len(p) for p in points) - len(requested) * len(cases))},
         "flagged": {f.case.name: len(f.flagged()) for f in fans},
         "veerings": {f.case.name: len(f.veerings()) // 2 for f in fans},
-        "seconds": time.perf_counter() - t0, "versions": versions(), "code": fingerprint,
+        "seconds": time.perf_counter() - t0, "versions": versions(), "code": fingerprint, "warnings": notes,
     }
     return Fan(fans, meta)
 

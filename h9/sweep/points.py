@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +23,7 @@ from threadpoolctl import threadpool_limits
 import h9
 from h9 import config
 from h9.analysis import analyse
+from h9.analysis.errors import AnalysisWarning
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
 from h9.modes import Modes
@@ -120,6 +122,9 @@ class PointResult:
     modes: Modes
     rotor_class: tuple[str, ...]
     shortcut: bool
+    warnings: tuple[str, ...] = ()
+    """the analysis warnings (:class:`h9.analysis.errors.AnalysisWarning`) the point raised, each once:
+    a worker process cannot show them, so the sweep does (:func:`h9.sweep.fan.campbell`)"""
 
 
 class SpeedPolynomial:
@@ -230,13 +235,19 @@ def compute_point(task: PointTask) -> PointResult:
 
     BLAS runs single-threaded: sweeps parallelise over points (``jobs``), and multi-threaded BLAS on
     these small matrices is several times slower on a busy machine. MBC shapes are in multiblade
-    coordinates already, so they are not classified over the blades.
+    coordinates already, so they are not classified over the blades. Analysis warnings are returned
+    in the result, not shown.
     """
-    with threadpool_limits(1, user_api="blas"):
+    with threadpool_limits(1, user_api="blas"), warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", AnalysisWarning)
         system, used = system_at(task)
         # with blade_modes the shapes come back in the full coordinates (the same at every speed)
         modes = analyse(system, task.analysis, task.n_modes, blade_modes=task.blade_modes)
         weighted = mass_weighted(system, modes.shapes)
+    for w in caught:  # catch_warnings(record=True) keeps every warning: the others are shown as usual
+        if not issubclass(w.category, AnalysisWarning):
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    notes = tuple(dict.fromkeys(str(w.message) for w in caught if issubclass(w.category, AnalysisWarning)))
     classes = rotor_class(system, modes.shapes) if task.analysis != "mbc" else ("",) * len(modes)
     weighted = Modes(modes.eigenvalues, weighted, modes.family_energy, modes.labels)
-    return PointResult(task.speed_hz, weighted, classes, used)
+    return PointResult(task.speed_hz, weighted, classes, used, notes)
