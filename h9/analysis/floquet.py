@@ -13,6 +13,11 @@ kinetic energy decides, lambda + i h Omega. The coordinates in which that is jud
   DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 or unequally spaced blades
   always use these.
 
+Modes that decay by more than 1 / MULTIPLIER_FLOOR per revolution (Re lambda < ln(MULTIPLIER_FLOOR) / T:
+-138 1/s on the H9 at 6 Hz, strongly damped lag-hinge motion) have multipliers at the round-off of Phi(T),
+so their exponents are noise (near ln(eps) / T, at any frequency): they are left out, and :func:`analyse`
+says so (AnalysisWarning).
+
 Cost: one step costs three evaluations of A and an exponential of the 2n x 2n state matrix, and the
 step rule h max|eig A| <= 0.5 sets the number of steps per revolution: some hundred to a few thousand
 for a reduced H9, hundreds of thousands when stiff modes stay in (axial blade modes near 1e6 rad/s).
@@ -24,6 +29,7 @@ anything above ``budget_s`` (default BUDGET_S) before integrating; reduce large 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Literal
 
@@ -32,7 +38,7 @@ import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
 from h9.analysis import mbc
-from h9.analysis.errors import NotApplicable
+from h9.analysis.errors import AnalysisWarning, NotApplicable
 from h9.analysis.periodic import PeriodicSystem
 from h9.linear import LinearSystem
 from h9.modes import Modes, from_eigenpairs
@@ -49,6 +55,15 @@ _STEP_S_N2, _STEP_S_N3 = 2e-7, 6e-10
 """s per Magnus step = a N^2 + c N^3 (N states): fitted to the best of 3 single-BLAS-thread runs at the
 rule's step on a 2-core Xeon, within 30 % from N = 104 to 1964 (0.0038, 0.013, 0.027, 0.053, 0.13,
 0.25, 5.4 s at N = 104, 204, 294, 384, 554, 704, 1964); a N^2 is the coefficient series and overhead."""
+
+MULTIPLIER_FLOOR = 1e-10
+"""Multipliers below this times the largest are round-off of the monodromy matrix, not modes (module
+docstring): its eigenvalues carry errors near 1e-16 of its norm, so this floor leaves the kept ones
+accurate to about 1e-6 relative."""
+
+LEFT_OUT = (f"Floquet leaves out the modes that decay by more than a factor {1 / MULTIPLIER_FLOOR:.0e} per "
+            "revolution: their multipliers are round-off of the monodromy matrix (all such modes are stable)")
+"""The AnalysisWarning of :func:`analyse` when modes are left out (one line, the same at every speed)."""
 
 _GAUSS = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
 
@@ -155,7 +170,8 @@ def _clusters(mu: np.ndarray, tol: float = 1e-7) -> list[np.ndarray]:
 
 
 def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> tuple[np.ndarray, np.ndarray]:
-    """Resolved characteristic exponents (rad/s, all 2n) and displacement eigenvectors at t = 0.
+    """Resolved characteristic exponents (rad/s) and displacement eigenvectors at t = 0: all 2n but those
+    whose multipliers lie below MULTIPLIER_FLOOR times the largest (module docstring).
 
     Equal multipliers (say the collective and the reactionless modes of a rotor, whose exponents
     differ by multiples of i Omega) share an eigenspace in which ``eig`` returns arbitrary mixtures;
@@ -163,6 +179,8 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
     energy, which separates the harmonics again before each vector's dominant one is taken.
     """
     mu, V = np.linalg.eig(mono.matrix)
+    kept = np.abs(mu) >= MULTIPLIER_FLOOR * np.max(np.abs(mu))
+    mu, V = mu[kept], V[:, kept]
     T = mono.period_s
     w = system.omega_rad_s
     lam = np.log(mu.astype(complex)) / T
@@ -247,8 +265,9 @@ def _check_cost(system: LinearSystem, n_steps: int | None, budget_s: float) -> N
         if system.n_blades >= 3:
             msg += " (or mbc for fixed-frame frequencies)"
     else:
-        msg += ("use mbc, or reduce the blades to a few modes first (h9.analysis.reduction.reduce, or "
-                "--blade-modes R on the command line)")
+        msg += ("use mbc, or " if mbc.unsuitable(system) is None else "")
+        msg += ("reduce the blades to a few modes first (h9.analysis.reduction.reduce, or --blade-modes R on "
+                "the command line)")
     raise NotApplicable(msg)
 
 
@@ -257,6 +276,7 @@ def analyse(system: LinearSystem, n_modes: int | None = None, frame: Frame = "fi
     """Floquet modes of ``system`` (needs ``at_azimuth``), frequencies resolved in ``frame``.
 
     Shapes are the displacement part of the Floquet eigenvector at t = 0 in the model's coordinates.
+    Modes whose multipliers are round-off are left out, with an AnalysisWarning (:data:`LEFT_OUT`).
     ``budget_s``: largest estimated integration time (s, :func:`cost`) accepted, else NotApplicable
     before integrating; ``math.inf`` accepts anything.
     """
@@ -264,4 +284,6 @@ def analyse(system: LinearSystem, n_modes: int | None = None, frame: Frame = "fi
     periodic = PeriodicSystem.from_system(system)
     mono = monodromy(periodic, n_steps)
     lam, vec = exponents(system, mono, frame)
+    if len(lam) < 2 * system.n_dof:
+        warnings.warn(LEFT_OUT, AnalysisWarning, stacklevel=2)
     return from_eigenpairs(system, lam, vec, n_modes)

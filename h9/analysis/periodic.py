@@ -11,6 +11,7 @@ is what makes the Floquet integration of larger models affordable.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -37,12 +38,21 @@ class PeriodicSystem:
     def n_harmonics(self) -> int:
         return (self.coefficients.shape[1] - 1) // 2
 
+    @cached_property
+    def _real_series(self) -> np.ndarray:
+        """The series as real terms: rows C_0, 2 Re C_h, -2 Im C_h (h = 1 ... H) of the flattened M, D, K,
+        so that X(psi) = C_0 + sum_h (2 Re C_h cos h d - 2 Im C_h sin h d), d = psi - psi0, is one real
+        matrix-vector product (the coefficients of h and -h are conjugate: M, D, K are real)."""
+        H = self.n_harmonics
+        c = self.coefficients.transpose(1, 0, 2, 3).reshape(2 * H + 1, -1)
+        return np.vstack([c[:1].real, 2.0 * c[1 : H + 1].real, -2.0 * c[1 : H + 1].imag])
+
     def matrices(self, psi: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, D, K with blade 1 at azimuth ``psi`` (rad)."""
         H = self.n_harmonics
-        h = np.concatenate([np.arange(H + 1), np.arange(-H, 0)])
-        phase = np.exp(1j * h * (psi - self.psi0))
-        M, D, K = np.real(np.einsum("h,xhij->xij", phase, self.coefficients))
+        d = np.arange(1, H + 1) * (psi - self.psi0)
+        n = self.coefficients.shape[-1]
+        M, D, K = (np.concatenate([[1.0], np.cos(d), np.sin(d)]) @ self._real_series).reshape(3, n, n)
         return M, D, K
 
     def state_matrix(self, psi: float) -> np.ndarray:
