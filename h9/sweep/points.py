@@ -200,11 +200,21 @@ def system_at(task: PointTask) -> tuple[LinearSystem, bool]:
     return task.builder(task.cfg, task.speed_hz), False
 
 
+CLASS_TIE = 1e-3
+"""Shares of the blade energy per blade harmonic (:func:`rotor_class`) closer than this are equal. A mode of
+one blade alone (dissimilar blades) has equal shares in every harmonic, moved by 1e-4 where another
+blade's mode lies within 1e-7 of its frequency (the computed vectors mix in proportion to round-off over
+the gap); the identical H9's closest pair of classes is 1.8e-4 apart (a fuselage mode at rest, 5.R), every
+blade mode's more than 1e-2."""
+
+
 def rotor_class(system: LinearSystem, shapes: np.ndarray) -> tuple[str, ...]:
     """Multiblade character of each mode: collective, cyclic, reactionless or differential.
 
     The blade DOFs of each mode are Fourier-analysed over the blade number: harmonic 0 is collective,
-    1 and N-1 cyclic, N/2 (even N) differential, the rest reactionless. Empty strings for N < 3.
+    1 and N-1 cyclic, N/2 (even N) differential, the rest reactionless. Empty strings for N < 3. The
+    harmonic with the largest share of the blade energy decides; shares within CLASS_TIE of it count as
+    equal, and the lowest of them decides.
     """
     n = system.n_blades
     if n < 3:
@@ -213,8 +223,9 @@ def rotor_class(system: LinearSystem, shapes: np.ndarray) -> tuple[str, ...]:
     on_blade = order[system.blade_index[order] >= 0]
     per_blade = shapes[on_blade].reshape(n, -1, shapes.shape[1])  # blade, blade DOF, mode
     energy = np.sum(np.abs(np.fft.fft(per_blade, axis=0)) ** 2, axis=1)  # harmonic, mode
+    share = energy / np.where(energy.sum(axis=0) > 0, energy.sum(axis=0), 1.0)
     out = []
-    for k in np.argmax(energy, axis=0):
+    for k in np.argmax(share >= share.max(axis=0) - CLASS_TIE, axis=0):
         k = min(k, n - k)
         out.append("collective" if k == 0 else "cyclic" if k == 1 else
                    "differential" if 2 * k == n else "reactionless")
