@@ -126,6 +126,8 @@ class BladeConfig:
         "mass (GYRBLAD's and the FEM side's discretisation, frequencies (beta h)^2/24 high) or the "
         "converged beam",
     )
+    n_modes: int = _positive(20, doc="FEMBS side: modes of each blade's modally reduced flexible body")
+    geometric_stiffening: bool = _any(True, doc="FEMBS side: the centrifugal geometric stiffness on the modes")
     lag_damper_nms_rad: float = _nonneg(0.0, doc="linear viscous damper about the lag hinge axis (N m s/rad)")
     structural_damping_ratio: float = _nonneg(
         0.0,
@@ -135,7 +137,7 @@ class BladeConfig:
 
     COMMON: typing.ClassVar[frozenset[str]] = frozenset({
         "length_m", "root_stiff_end_m", "flap_hinge_m", "lag_hinge_m", "pitch_bearing_m", "n_elements",
-        "n_segments", "tension", "chain_torsion"})
+        "n_segments", "tension", "chain_torsion", "n_modes", "geometric_stiffening"})
     """Fields that cannot vary per blade (:data:`PER_BLADE_SECTIONS`)."""
     COMMON_REASON: typing.ClassVar[str] = (
         "the blade layout (length, hinges, bearing, stiff-root end, mesh, tension and torsion models) is "
