@@ -3,7 +3,13 @@
 Every :class:`Joint` is one coordinate and one link (rigid body, possibly massless) that moves with
 it. Positions, frames, centres of mass and inertias are given in the global (inertial) frame at the
 reference state (all joint coordinates zero); :func:`build` converts them into the parent-relative
-offsets and transformations Exudyn wants. Units: m, kg, kg m^2, N/m or N m/rad, rad/s.
+offsets and transformations Exudyn wants. Units: m, kg, kg m^2, N/m or N m/rad, N s/m or
+N m s/rad, rad/s.
+
+Joint springs and dampers are the tree's P and D control, f = P (u_o - q) + D (v_o - q') with the
+position offsets u_o = 0 and the velocity offsets v_o the joints' reference speeds: a damper on a
+joint that turns at a reference speed (the drive-train torsion, whose hub turns at Omega) acts on
+the deviation from that speed and adds no force at the reference state.
 
 Linearization (:func:`linearize`) is Exudyn's numerical Jacobian of the nonlinear equations of
 motion at the reference state, with the velocities of the driven joints set. Driven joints
@@ -55,6 +61,8 @@ class Joint:
     frame: np.ndarray
     """3x3, columns are the joint frame's axes in global coordinates"""
     stiffness: float = 0.0
+    damping: float = 0.0
+    """viscous damper on the coordinate (N s/m or N m s/rad), acting on its velocity relative to ``speed``"""
     blade: int = -1
     blade_dof: int = -1
     radius_m: float = float("nan")
@@ -144,7 +152,7 @@ class Tree:
 
 
 def build(joints: list[Joint]) -> Tree:
-    """An assembled Exudyn system with one ObjectKinematicTree; joint springs as P control."""
+    """An assembled Exudyn system with one ObjectKinematicTree; joint springs as P, dampers as D control."""
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     n = len(joints)
@@ -180,9 +188,9 @@ def build(joints: list[Joint]) -> Tree:
             linkMasses=[j.mass for j in joints],
             jointForceVector=zeros,
             jointPositionOffsetVector=zeros,
-            jointVelocityOffsetVector=zeros,
+            jointVelocityOffsetVector=[j.speed for j in joints],
             jointPControlVector=[j.stiffness for j in joints],
-            jointDControlVector=zeros,
+            jointDControlVector=[j.damping for j in joints],
         )
     )
     mbs.Assemble()
