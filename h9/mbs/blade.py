@@ -21,6 +21,10 @@ and the chain's geometric stiffness is that of the exact tension. The trapeze ef
 torsion springs. For ``tension = "midpoint"`` the element-wise GYRBLAD tension is reproduced by
 the constant geometric-stiffness correction :func:`tension_correction`; the lumped polar inertia's
 second-order error is cancelled by :func:`torsion_correction`.
+
+Damping, as joint dampers: ``lag_damper_nms_rad`` on the lag hinge, and stiffness-proportional
+structural dampers d_j = beta k_j on the elastic joints, beta fixed on the chain's own first
+non-rotating elastic flap mode (:func:`structural_damping_coefficient`).
 """
 
 from __future__ import annotations
@@ -29,10 +33,11 @@ from dataclasses import replace
 from functools import lru_cache
 
 import numpy as np
+from scipy.linalg import eigh
 
 from h9.config import BladeConfig, RotorConfig
 from h9.mbs import section
-from h9.mbs.tree import Joint
+from h9.mbs.tree import Joint, build, linearize
 
 
 def rot_x(a: float) -> np.ndarray:
@@ -138,9 +143,9 @@ def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple
     root.add_body(blade.mass_per_length_kg_m * s[0], np.array([0.5 * s[0], 0.0, 0.0]),
                   _segment_inertia(blade, s[0], P if bearing < 0 else B))
 
-    def add(label, family, kind, axis, x, frame, stiffness=0.0):
+    def add(label, family, kind, axis, x, frame, stiffness=0.0, damping=0.0):
         joints.append(Joint(label, family, kind, axis, len(joints) - 1, np.array([x, 0.0, 0.0]), frame,
-                            stiffness, blade_dof=len(joints), radius_m=x))
+                            stiffness, damping, blade_dof=len(joints), radius_m=x))
 
     d3 = np.deg2rad(rotor.delta3_deg)
     hinges = {}
@@ -150,6 +155,7 @@ def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple
         if round(blade.lag_hinge_m, 12) in hinges:
             raise ValueError("flap and lag hinge at the same radius are not supported")
         hinges[round(blade.lag_hinge_m, 12)] = ("lag_hinge", "L", np.array([0.0, 0.0, 1.0]))
+    beta = structural_damping_coefficient(blade, rotor)
     for i, (x, a, b) in enumerate(zip(s, cells[:-1], cells[1:])):
         outboard = x >= bearing - 1e-12
         frame = P if outboard else B
@@ -157,7 +163,8 @@ def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple
         if hinge is not None:
             label, family, axis = hinge
             axis = rot_pitch.T @ axis if outboard else axis  # section axes
-            add(label, family, "R", "x", x, _frame_with_x(frame @ axis))
+            add(label, family, "R", "x", x, _frame_with_x(frame @ axis),
+                damping=blade.lag_damper_nms_rad if label == "lag_hinge" else 0.0)
         if np.isclose(x, bearing):
             ci, co = section.compliances(blade, a, x), section.compliances(blade, x, b)
             C = rot_pitch.T @ _rotation_compliance(ci) @ rot_pitch + _rotation_compliance(co)
@@ -166,10 +173,10 @@ def _layout(blade: BladeConfig, rotor: RotorConfig, omega: float) -> tuple[tuple
             c = section.compliances(blade, a, b)
             C, cu = _rotation_compliance(c), c["u"]
         k_tension = section.tension_stiffness(blade, omega, a, b, blade.tension)
-        add(f"s{i}.u", "S", "P", "x", x, frame, 1.0 / cu)
+        add(f"s{i}.u", "S", "P", "x", x, frame, 1.0 / cu, beta / cu)
         for name, direction, k_rot in _elastic_rotations(C, None if hinge is None else axis):
             k = k_rot + direction @ k_tension @ direction
-            add(f"s{i}.{name}", _FAMILY[name], "R", "x", x, _frame_with_x(frame @ direction), k)
+            add(f"s{i}.{name}", _FAMILY[name], "R", "x", x, _frame_with_x(frame @ direction), k, beta * k_rot)
         seg = joints[-1]
         length = ends[i] - x
         seg.mass = blade.mass_per_length_kg_m * length
@@ -287,3 +294,51 @@ def torsion_correction(blade: BladeConfig, rotor: RotorConfig) -> np.ndarray:
             scale += (element / (joints[b].radius_m - joints[a].radius_m)) ** 2
         dK[np.ix_([a, b], [a, b])] += scale * 0.5 * (1.0 / ka + 1.0 / kb) / 12.0 * np.outer(g, g)
     return dK
+
+
+def structural_damping_coefficient(blade: BladeConfig, rotor: RotorConfig) -> float:
+    """beta (s) of the structural dampers d_j = beta k_j on the chain's elastic joints: 2 zeta / omega_ref.
+
+    zeta is ``blade.structural_damping_ratio``, omega_ref the chain's own first non-rotating elastic
+    flap mode (:func:`flap_reference`). k_j is the joint's elastic spring (axial, torsion, bending);
+    the tension terms of the springs and the constant corrections added after linearization
+    (:func:`tension_correction`, :func:`torsion_correction`) get no damping. The tension terms are
+    geometric, not elastic, stiffness; the torsion correction is elastic, and leaving it undamped
+    lowers the torsion modes' ratios slightly below beta omega / 2. Measured at Omega = 0, zeta = 0.01:
+    the H9 blade's first torsion mode (47.5 Hz) has 0.15827 against 0.15832 with beta x correction
+    added to D (-0.03 % of its ratio), the clamped blade's (43.2 Hz) 0.67525 against 0.67542 (-0.02 %);
+    the modes below it and the flap reference mode do not change in the sixth digit.
+    """
+    zeta = blade.structural_damping_ratio
+    if zeta == 0.0:
+        return 0.0
+    return 2.0 * zeta / flap_reference(blade, rotor)
+
+
+def flap_reference(blade: BladeConfig, rotor: RotorConfig) -> float:
+    """omega_ref (rad/s), the circular frequency of the chain's first non-rotating elastic flap mode.
+
+    The undamped blade alone on a fixed hub at Omega = 0, Exudyn's linearization plus the torsion
+    correction (the model's own M and K there). The free hinges' zero modes are left out (as many as the
+    chain has joints without a spring); of the elastic modes, in ascending order, the first whose strain
+    energy phi_j (K phi)_j is mostly in flap joints (family F).
+    """
+    return _flap_reference(replace(blade, lag_damper_nms_rad=0.0, structural_damping_ratio=0.0),
+                           replace(rotor, n_blades=1, azimuth_deg=0.0))
+
+
+@lru_cache(maxsize=16)
+def _flap_reference(blade: BladeConfig, rotor: RotorConfig) -> float:
+    hub = Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), driven=True)
+    joints = [hub] + blade_joints(blade, rotor, 0.0, 0, 0, 1, hub, np.zeros(3), 0.0)
+    M, _, K = linearize(build(joints))
+    K = K + torsion_correction(blade, rotor)
+    lam, phi = eigh(0.5 * (K + K.T), 0.5 * (M + M.T))
+    families = np.array([j.family for j in joints[1:]])
+    hinges = sum(j.stiffness == 0.0 for j in joints[1:])
+    for i in range(hinges, len(lam)):
+        energy = phi[:, i] * (K @ phi[:, i])
+        shares = {f: energy[families == f].sum() for f in set(families)}
+        if max(shares, key=shares.get) == "F":
+            return float(np.sqrt(lam[i]))
+    raise ValueError("the blade chain has no elastic flap mode")

@@ -1,4 +1,5 @@
-"""The main rotor: blades at their azimuths on a hub link, and the chain's constant stiffness corrections."""
+"""The main rotor: each blade from its own config at its azimuth on a hub link, and the chains' constant
+stiffness corrections."""
 
 from __future__ import annotations
 
@@ -16,9 +17,10 @@ def blade_azimuths(cfg: ModelConfig) -> tuple[float, ...]:
 
 
 def add_rotor(cfg: ModelConfig, omega: float, joints: list[Joint], hub: int, centre: np.ndarray) -> None:
-    """Append the blades at their azimuths to the hub link ``hub`` (frame z = rotor axis), centred at ``centre``."""
-    for k, psi in enumerate(blade_azimuths(cfg)):
-        joints += blade_chain.blade_joints(cfg.blade, cfg.rotor, omega, k, hub, len(joints), joints[hub], centre, psi)
+    """Append the blades (blade k from ``cfg.blades[k]``) at their azimuths to the hub link ``hub`` (frame z =
+    rotor axis), centred at ``centre``."""
+    for k, (blade, psi) in enumerate(zip(cfg.blades, blade_azimuths(cfg))):
+        joints += blade_chain.blade_joints(blade, cfg.rotor, omega, k, hub, len(joints), joints[hub], centre, psi)
 
 
 def fixed_hub_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
@@ -38,13 +40,15 @@ def blade_frames(cfg: ModelConfig, joints: list[Joint]) -> dict[int, np.ndarray]
 
 
 def stiffness_corrections(cfg: ModelConfig, omega: float, joints: list[Joint]) -> np.ndarray:
-    """Constant stiffness added to the Jacobian (all joints): midpoint tension (if chosen) and torsion order."""
+    """Constant stiffness added to the Jacobian (all joints): midpoint tension (if chosen) and torsion order,
+    each blade's from its own ``cfg.blades[k]``. They carry no structural damping
+    (:func:`h9.mbs.blade.structural_damping_coefficient` says how much that neglects)."""
     n = len(joints)
     dK = np.zeros((n, n))
     blades = np.array([j.blade for j in joints])
     for k, frame in blade_frames(cfg, joints).items():
         idx = np.flatnonzero(blades == k)
-        blade = [joints[i] for i in idx]
-        dK[np.ix_(idx, idx)] = (blade_chain.tension_correction(cfg.blade, omega, blade, frame)
-                                + blade_chain.torsion_correction(cfg.blade, cfg.rotor))
+        chain = [joints[i] for i in idx]
+        dK[np.ix_(idx, idx)] = (blade_chain.tension_correction(cfg.blades[k], omega, chain, frame)
+                                + blade_chain.torsion_correction(cfg.blades[k], cfg.rotor))
     return dK
