@@ -16,6 +16,11 @@ The reference state is the undeformed rotor turning at Omega = 2 pi speed_hz. Tw
 * ``"deformed"``: no nominal forces; a static solve (velocity terms included) finds the
   centrifugally stretched and untwisted steady state, and the system is linearized there.
 
+Each blade is built from its own ``cfg.blades[k]``. Damping is inside the Exudyn model, as joint
+dampers (:mod:`h9.mbs.tree`): lag dampers on the lag hinges, structural dampers on the blade
+chains' elastic joints (:func:`h9.mbs.blade.structural_damping_coefficient`), suspension dampers;
+D is their part of the velocity Jacobian plus the gyroscopic terms.
+
 The frozen matrices are Exudyn's numerical Jacobian (settings in :mod:`h9.mbs.tree`) plus two constant
 corrections (:func:`h9.mbs.rotor.stiffness_corrections`): GYRBLAD's element-wise tension when
 ``blade.tension = "midpoint"``, and the fourth-order torsion term of the chain. They are exported
@@ -87,7 +92,7 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     banded = equilibrium == "nominal"
     meta = {"method": "mbs", "equilibrium": equilibrium, "tension": cfg.blade.tension,
             "n_segments": cfg.blade.n_segments, "coordinates": p.forward @ q[free],
-            "equilibrium_residual": residual}
+            "equilibrium_residual": residual, "identical_blades": cfg.identical_blades}
     rotation = next((j for j in joints if j.label == "fus.rx"), None)
     if rotation is not None:  # fus.x|y|z move the total CG, fus.rx|ry|rz turn about the principal axes
         meta["rigid_body_point_m"] = rotation.position

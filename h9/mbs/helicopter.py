@@ -14,8 +14,11 @@ Basic axes: x aft, y starboard, z up, main-rotor hub at the origin (paper Table 
   at Omega relative to the fuselage (a constant-speed drive behind a torsion spring). Springs from
   eq. (3), c_i = m_i (2 pi f_s c^_i)^2, with m_i the rotor mass for u, v, w and the rotor's moments
   of inertia about the suspension point for alpha, beta, gamma: the one reading of the unstated m_i
-  that reproduces Table 7 (inertias about the hub instead are ~1 % off there).
-* the blades (:mod:`h9.mbs.blade`) on the hub link at the azimuths of ``rotor.azimuth_deg``;
+  that reproduces Table 7 (inertias about the hub instead are ~1 % off there). Dampers
+  d_i = 2 zeta_i m_i (2 pi f_s c^_i) with the same m_i (``suspension.damping_ratio``); the
+  drive-train damper acts on the hub's speed relative to Omega.
+* the blades (:mod:`h9.mbs.blade`, blade k from ``cfg.blades[k]``) on the hub link at the azimuths
+  of ``rotor.azimuth_deg``;
 * the tail rotor: a rigid rotor spinning about y at n * speed_ratio (sign ``spin_sign``) on a
   prescribed-speed joint, modelled as ``n_blades`` thin uniform blades from hub to tip: spin inertia
   T = ``spin_inertia_kg_m2``, in-plane inertia T/2, mass 3 T / R^2 (157.4 kg for the H9; Table 1:
@@ -91,15 +94,28 @@ def mass_properties(cfg: ModelConfig) -> MassProperties:
     return MassProperties(fus.mass, fus.com, fus.inertia, values, axes, m_r, J_hub)
 
 
-def suspension_stiffness(cfg: ModelConfig) -> np.ndarray:
-    """c_u, c_v, c_w (N/m) and c_alpha, c_beta, c_gamma (N m/rad) from eq. (3)."""
+def suspension_modal(cfg: ModelConfig) -> tuple[np.ndarray, np.ndarray]:
+    """m_i (kg, kg m^2) and omega_i = 2 pi f_s c^_i (rad/s) of the six suspension coordinates u v w alpha beta
+    gamma: the rotor mass, and the rotor's moments of inertia about the suspension point."""
     rotor = fixed_hub_joints(cfg, 0.0)
     m_r, c_r, J_r = rigid_sum(rotor)
     d = c_r - np.array(cfg.suspension.point_m)
     J_s = J_r + m_r * (np.dot(d, d) * np.eye(3) - np.outer(d, d))
     m_i = np.array([m_r, m_r, m_r, J_s[0, 0], J_s[1, 1], J_s[2, 2]])
     f_hz = cfg.suspension.factor * np.array(cfg.suspension.normalised_hz)
-    return m_i * (2.0 * np.pi * f_hz) ** 2
+    return m_i, 2.0 * np.pi * f_hz
+
+
+def suspension_stiffness(cfg: ModelConfig) -> np.ndarray:
+    """c_u, c_v, c_w (N/m) and c_alpha, c_beta, c_gamma (N m/rad) from eq. (3), c_i = m_i omega_i^2."""
+    m_i, omega_i = suspension_modal(cfg)
+    return m_i * omega_i**2
+
+
+def suspension_damping(cfg: ModelConfig) -> np.ndarray:
+    """d_u, d_v, d_w (N s/m) and d_alpha, d_beta, d_gamma (N m s/rad): d_i = 2 zeta_i m_i omega_i."""
+    m_i, omega_i = suspension_modal(cfg)
+    return 2.0 * np.array(cfg.suspension.damping_ratios) * m_i * omega_i
 
 
 def helicopter_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
@@ -122,11 +138,11 @@ def helicopter_joints(cfg: ModelConfig, omega: float) -> list[Joint]:
         body = add(f"fus.r{a}", "R", "R", a, cg, Rp, k_r[i])
     f = cfg.fuselage
     joints[body].add_body(f.mass_kg, np.array(f.cg_m), np.diag(f.inertia_kg_m2))
-    c = suspension_stiffness(cfg)
+    c, d = suspension_stiffness(cfg), suspension_damping(cfg)
     point = np.array(cfg.suspension.point_m)
     for i, (name, kind, a) in enumerate(zip(("u", "v", "w", "alpha", "beta", "gamma"), "PPPRRR", "xyzxyz")):
         hub = add(f"susp.{name}", "U", kind, a, point, eye, c[i], parent=body if i == 0 else None,
-                  speed=omega if name == "gamma" else 0.0)
+                  damping=d[i], speed=omega if name == "gamma" else 0.0)
     add_rotor(cfg, omega, joints, hub, np.zeros(3))
     t = cfg.tail_rotor
     if t is not None:
