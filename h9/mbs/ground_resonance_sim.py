@@ -5,8 +5,10 @@ derives the full nonlinear equations itself from an ``ObjectKinematicTree`` (no 
 small angles): two prismatic joints carry the support masses (x then y, or y then x, so each axis
 moves its own mass plus the chain behind it), a revolute hub joint is driven at constant speed by a
 velocity-level coordinate constraint psi' = Omega, and each blade hangs on a revolute lag joint at
-the hinge offset, with its centre of mass S/m outboard and its inertia I about the hinge. Springs
-and dampers are the joints' P and D control terms. Integration: generalized-alpha.
+its hinge offset, with its centre of mass S/m outboard and its inertia I about the hinge (blade k from
+``cfg.rigid_blades[k]``: mass, first moment, inertia, hinge offset, lag spring and damper). Springs
+and dampers are the joints' P and D control terms (no velocity offsets: the lag and support joints
+have no reference speed, and the hub has no damper). Integration: generalized-alpha.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ class Trajectory:
 def simulate(cfg: ModelConfig, speed_hz: float, q0: np.ndarray, v0: np.ndarray, end_time_s: float,
              step_s: float = 1e-3, spectral_radius: float = 0.9) -> Trajectory:
     """Integrate from q0, v0 (hub x, y in m and m/s; lag angles relative to the hub, rad, rad/s)."""
-    blade, hub = cfg.rigid_blade, cfg.hub_support
-    if blade is None or hub is None:
+    blades, hub = cfg.rigid_blades, cfg.hub_support
+    if not blades or hub is None:
         raise ValueError("a ground-resonance simulation needs [rigid_blade] and [hub_support]")
     n = cfg.rotor.n_blades
     omega = 2.0 * math.pi * speed_hz
@@ -44,8 +46,8 @@ def simulate(cfg: ModelConfig, speed_hz: float, q0: np.ndarray, v0: np.ndarray, 
     stiffness = [hub.stiffness_x_n_m, hub.stiffness_y_n_m]
     damping = [hub.damping_x_ns_m, hub.damping_y_ns_m]
     inner, outer = axes
-    r_cg = blade.first_moment_kg_m / blade.mass_kg
-    i_cg = blade.inertia_kg_m2 - blade.mass_kg * r_cg**2
+    r_cg = [b.first_moment_kg_m / b.mass_kg for b in blades]
+    i_cg = [b.inertia_kg_m2 - b.mass_kg * r**2 for b, r in zip(blades, r_cg)]
     psi0 = [math.radians(cfg.rotor.azimuth_deg) + 2.0 * math.pi * k / n for k in range(n)]
 
     joint_types = [exu.JointType.PrismaticX if inner == 0 else exu.JointType.PrismaticY,
@@ -54,14 +56,13 @@ def simulate(cfg: ModelConfig, speed_hz: float, q0: np.ndarray, v0: np.ndarray, 
     eye = np.eye(3)
     tiny = 1e-9 * np.eye(3)
     transformations = [eye, eye, eye] + [_rot_z(p) for p in psi0]
-    offsets = [[0.0] * 3] * 3 + [[blade.hinge_offset_m * math.cos(p), blade.hinge_offset_m * math.sin(p), 0.0]
-                                 for p in psi0]
-    masses = [support_mass[inner] - support_mass[outer], support_mass[outer], 0.0] + [blade.mass_kg] * n
-    coms = [[0.0] * 3] * 3 + [[r_cg, 0.0, 0.0]] * n
-    blade_inertia = np.diag([1e-6 * i_cg + 1e-9, i_cg, i_cg])
-    inertias = [tiny, tiny, tiny] + [blade_inertia] * n
-    p_gain = [stiffness[inner], stiffness[outer], 0.0] + [blade.lag_stiffness_nm_rad] * n
-    d_gain = [damping[inner], damping[outer], 0.0] + [blade.lag_damping_nms_rad] * n
+    offsets = [[0.0] * 3] * 3 + [[b.hinge_offset_m * math.cos(p), b.hinge_offset_m * math.sin(p), 0.0]
+                                 for b, p in zip(blades, psi0)]
+    masses = [support_mass[inner] - support_mass[outer], support_mass[outer], 0.0] + [b.mass_kg for b in blades]
+    coms = [[0.0] * 3] * 3 + [[r, 0.0, 0.0] for r in r_cg]
+    inertias = [tiny, tiny, tiny] + [np.diag([1e-6 * i + 1e-9, i, i]) for i in i_cg]
+    p_gain = [stiffness[inner], stiffness[outer], 0.0] + [b.lag_stiffness_nm_rad for b in blades]
+    d_gain = [damping[inner], damping[outer], 0.0] + [b.lag_damping_nms_rad for b in blades]
 
     order = [inner, outer]  # tree coordinate i (i < 2) is the LinearSystem DOF order[i]
     tq0 = np.zeros(3 + n)
@@ -116,11 +117,17 @@ def _rot_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def growth_rate(time_s: np.ndarray, signal: np.ndarray) -> tuple[float, float]:
-    """Fit signal = e^{sigma t} (a cos w t + b sin w t); return (sigma 1/s, w rad/s).
+def growth_rate(time_s: np.ndarray, signal: np.ndarray, harmonic_rad_s: float = 0.0,
+                n_harmonics: int = 0) -> tuple[float, float]:
+    """Fit signal = e^{sigma t} sum_k (a_k cos (w + k W) t + b_k sin (w + k W) t), k = -n ... n (W =
+    ``harmonic_rad_s``, n = ``n_harmonics``; n = 0 is one damped sinusoid); return (sigma 1/s, w rad/s).
 
-    Start values come from the signal alone (zero crossings for w, the log of the local peaks for
-    sigma); a nonlinear least-squares fit with a, b eliminated (variable projection) refines them.
+    A Floquet solution e^{lambda t} p(t) with p of period 2 pi / W has this form: a dissimilar rotor's
+    hub motion carries the harmonics k = +-1, +-2 ... of the rotor speed W, which a single sinusoid
+    cannot follow (its sigma is then off by a few percent). w is the component the start value found,
+    determined modulo W. Start values come from the signal alone (zero crossings for w, the log of
+    the local peaks for sigma); a nonlinear least-squares fit with the a_k, b_k eliminated (variable
+    projection) refines them.
     """
     from scipy.optimize import least_squares
 
@@ -131,9 +138,11 @@ def growth_rate(time_s: np.ndarray, signal: np.ndarray) -> tuple[float, float]:
     peaks = [i for i in range(1, len(s) - 1) if s[i] > s[i - 1] and s[i] >= s[i + 1] and s[i] > 0]
     sigma0 = np.polyfit(t[peaks], np.log(s[peaks]), 1)[0]
     scale = np.max(np.abs(s))
+    shifts = harmonic_rad_s * np.arange(-n_harmonics, n_harmonics + 1)
 
     def residual(p: np.ndarray) -> np.ndarray:
-        basis = np.exp(p[0] * t)[:, None] * np.column_stack([np.cos(p[1] * t), np.sin(p[1] * t)])
+        phase = np.outer(t, p[1] + shifts)
+        basis = np.exp(p[0] * t)[:, None] * np.hstack([np.cos(phase), np.sin(phase)])
         coef, *_ = np.linalg.lstsq(basis, s, rcond=None)
         return (basis @ coef - s) / scale
 
