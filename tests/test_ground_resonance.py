@@ -88,22 +88,54 @@ def test_frozen_misses_the_instability(cfg: config.ModelConfig) -> None:
     np.testing.assert_allclose(np.sort_complex(turned), np.sort_complex(frozen), rtol=1e-12)
 
 
-def test_nonlinear_simulation_growth_rate(cfg: config.ModelConfig) -> None:
-    """Exudyn's nonlinear KinematicTree model, started from a small hub displacement, grows at Re lambda
-    of the unstable exact mode (within 1%; measured 2e-4) and at its fixed-frame frequency."""
-    from h9.mbs.ground_resonance_sim import growth_rate, simulate
+def _floquet_and_simulation(cfg: config.ModelConfig, speed: float):
+    """Floquet's most unstable eigenvalue (fixed frame) and Exudyn's nonlinear KinematicTree model started
+    from a 1e-7 m hub displacement, integrated for 8 s (still small: linear growth, not a limit cycle)."""
+    from h9.mbs.ground_resonance_sim import simulate
 
-    speed = 5.0
     modes = analyse(linear_system(cfg, speed), "floquet")
     lam = modes.eigenvalues[np.argmax(modes.eigenvalues.real)]
     q0 = np.zeros(2 + cfg.rotor.n_blades)
     q0[0] = 1e-7
     traj = simulate(cfg, speed, q0, np.zeros_like(q0), end_time_s=8.0, step_s=1e-3)
-    assert np.max(np.abs(traj.q[:, 2:])) < 1e-3  # still small: linear growth, not a limit cycle
+    assert np.max(np.abs(traj.q[:, 2:])) < 1e-3
+    return lam, traj
+
+
+def test_nonlinear_simulation_growth_rate(cfg: config.ModelConfig) -> None:
+    """Exudyn's nonlinear KinematicTree model, started from a small hub displacement, grows at Re lambda
+    of the unstable exact mode (within 1%; measured 2e-4) and at its fixed-frame frequency."""
+    from h9.mbs.ground_resonance_sim import growth_rate
+
+    lam, traj = _floquet_and_simulation(cfg, 5.0)
     late = traj.time_s > 3.0
     sigma, w = growth_rate(traj.time_s[late], traj.q[late, 1])
     assert sigma == pytest.approx(lam.real, rel=0.01)
     assert w == pytest.approx(lam.imag, rel=0.001)
+
+
+def test_one_damper_out(cfg: config.ModelConfig) -> None:
+    """A dissimilar rotor: lag dampers of 20 000 N m s/rad close the upper band at 5 Hz (Floquet: -0.27 1/s);
+    with blade 5's damper out the rotor is unstable there (+0.67 1/s). The nonlinear Exudyn simulation of
+    that rotor (each blade from its own values) grows at Floquet's Re lambda within 1 % (measured: hub y
+    4e-4, blade 5's lag 4e-4) at the fixed-frame frequency. The fit carries the harmonics +-Omega, +-2 Omega
+    of a rotor with one odd blade (without them hub y's fit is 1.7 % off)."""
+    from h9.mbs.ground_resonance_sim import growth_rate
+
+    d = 20000.0
+    speed = 5.0
+    all_in = cfg.replace(**{"rigid_blade.lag_damping_nms_rad": d})
+    assert stability.growth_rate(analyse(linear_system(all_in, speed), "floquet").eigenvalues) < -0.1
+    one_out = cfg.replace(**{"rigid_blade.lag_damping_nms_rad": [d, d, d, d, 0.0]})
+    lam, traj = _floquet_and_simulation(one_out, speed)
+    assert lam.real > 0.5
+    late = traj.time_s > 3.0
+    for dof in (1, 6):  # hub y, blade 5's lag angle
+        sigma, w = growth_rate(traj.time_s[late], traj.q[late, dof], 2.0 * math.pi * speed, n_harmonics=2)
+        assert sigma == pytest.approx(lam.real, rel=0.01)
+        # a frequency is defined modulo Omega here, and up to its sign (blade 5 sees Omega - w)
+        off = min(abs(math.remainder(w - s * lam.imag, 2.0 * math.pi * speed)) for s in (1.0, -1.0))
+        assert off < 1e-3 * lam.imag
 
 
 def test_instability_bands_are_the_reported_ones(cfg: config.ModelConfig) -> None:
