@@ -125,15 +125,20 @@ def test_lag_damper_only_on_the_lag_hinge() -> None:
 # --- structural damping ---------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("name", ["blade_articulated", "blade_clamped"])
-def test_structural_damping_ratio_on_the_reference_mode(name: str) -> None:
+@pytest.mark.parametrize("name, overrides", [
+    ("blade_articulated", {}),
+    ("blade_clamped", {}),
+    ("blade_clamped", {"blade.width_m": 0.05, "blade.thickness_m": 0.12}),  # first elastic mode: lag
+])
+def test_structural_damping_ratio_on_the_reference_mode(name: str, overrides: dict) -> None:
     """At Omega = 0 the chain's first elastic flap mode (found here by the modal kinetic energy, h9.modes'
     labels, of the undamped blade: the code picks it by strain energy) has the stated damping ratio, and
     the other flap and lag modes the stiffness-proportional zeta omega / omega_ref (those below 0.5). Torsion
     modes are left out: their undamped torsion correction lowers them by ~3e-4 relative (docstring of
-    h9.mbs.blade.structural_damping_coefficient)."""
+    h9.mbs.blade.structural_damping_coefficient). The narrow, thick blade is stiffer in flap than in lag:
+    its first elastic mode is a lag mode, the reference the flap mode above it."""
     zeta = 0.02
-    base = config.load(name, {"rotor.n_blades": 1})
+    base = config.load(name, {"rotor.n_blades": 1, **overrides})
     undamped = solve(linear_system(base, 0.0))
     elastic = undamped.frequency_hz > 1e-3
     first_flap = next(i for i in np.flatnonzero(elastic) if undamped.labels[i].endswith(".F"))
