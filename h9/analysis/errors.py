@@ -7,6 +7,7 @@ class NotApplicable(ValueError):
 
 
 class AnalysisWarning(UserWarning):
-    """The analysis ran, but its result is no answer to the usual question (the frozen damping of a rotor on
-    a moving hub that MBC cannot make time-invariant). The command line prints it as ``h9: warning: ...``
-    and adds it to JSON output under ``"warnings"``."""
+    """The analysis ran, but its result is not the whole answer: the frozen damping of a rotor on a moving hub
+    that MBC cannot make time-invariant, Floquet's list without the modes its monodromy matrix cannot resolve.
+    One line, the same at every speed. The command line prints it as ``h9: warning: ...`` and adds it to JSON
+    output under ``"warnings"``."""

@@ -5,10 +5,13 @@ matrix Phi(T) is integrated with the sixth-order Magnus method (three Gauss poin
 exponentials). Its eigenvalues mu give the characteristic exponents lambda = ln(mu) / T, whose
 imaginary part is only defined modulo Omega. The frequency is resolved from the harmonic content of
 the eigen-solution x(t) = e^{lambda t} p(t) (p T-periodic): the harmonic h of p that carries the most
-kinetic energy decides, lambda + i h Omega. The coordinates in which that is judged set the frame:
+kinetic energy decides, lambda + i h Omega (equally strong ones: HARMONIC_TIE). The coordinates in which
+that is judged set the frame:
 
 * ``fixed``: multiblade coordinates z = T(psi)^-1 q (any N >= 3 equally spaced blades, identical or
-  not), so modes come out at fixed-frame frequencies, as MBC gives them;
+  not), so modes come out at fixed-frame frequencies, as MBC gives them (dissimilar blades: modes that
+  no harmonic dominates, such as one blade's own, have no fixed-frame frequency of their own; they get
+  the harmonic nearest their energy-weighted mean);
 * ``rotating``: the model's own mixed coordinates (blade DOFs relative to the rotating hub, fixed-frame
   DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 or unequally spaced blades
   always use these.
@@ -60,6 +63,12 @@ MULTIPLIER_FLOOR = 1e-10
 """Multipliers below this times the largest are round-off of the monodromy matrix, not modes (module
 docstring): its eigenvalues carry errors near 1e-16 of its norm, so this floor leaves the kept ones
 accurate to about 1e-6 relative."""
+
+HARMONIC_TIE = 1e-3
+"""Harmonics whose kinetic-energy shares of a mode lie within this of the largest are equally strong; of
+those, the one nearest the eigenvector's own velocity/displacement estimate decides (:func:`exponents`). A
+mode of one blade alone (dissimilar blades) has equal shares in every multiblade harmonic, which round-off
+would otherwise order; the estimate, their energy-weighted mean, picks harmonic 0 (its rotating frequency)."""
 
 LEFT_OUT = (f"Floquet leaves out the modes that decay by more than a factor {1 / MULTIPLIER_FLOOR:.0e} per "
             "revolution: their multipliers are round-off of the monodromy matrix (all such modes are stable)")
@@ -189,13 +198,14 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
     harm = np.fft.fftfreq(n_s, d=1.0 / n_s)  # only to separate clusters
     Tinv = _coordinates(system, frame, w * t)
     M = np.asarray(mbc.mbc_system(system, check=False).M) if Tinv is not None else system.M
-    for idx in _clusters(mu):
+    groups = _clusters(mu)
+    for idx in groups:
         lam[idx] = np.mean(lam[idx])
     q = np.einsum("jnk,km->jnm", mono.samples, V)  # (n_s, n_dof, 2n): q_j = Phi(t_j) v
     if Tinv is not None:
         q = np.array([Ti @ qj for Ti, qj in zip(Tinv, q)])
     P = np.fft.fft(q * np.exp(-np.outer(t, lam))[:, None, :], axis=0) / n_s  # P[h]: e^{(lambda+ihOmega)t}
-    for idx in (c for c in _clusters(mu) if len(c) > 1):
+    for idx in (c for c in groups if len(c) > 1):
         Pc = P[:, :, idx]
         E = np.einsum("hik,ij,hjl->hkl", Pc.conj(), M, Pc)
         G, W = E.sum(axis=0), np.einsum("h,hkl->kl", harm, E)
@@ -211,11 +221,18 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
         qd0 = Tinv[0] @ (qd0 - w * (mbc.transform(system, 1) @ q0))
     ratio = np.einsum("ik,ij,jk->k", q0.conj(), M, qd0) / np.einsum("ik,ij,jk->k", q0.conj(), M, q0)
     k_est = (ratio.imag - lam.imag) / w
-    cls = np.argmax(energy, axis=0)
-    harmonic = cls + n_s * np.round((k_est - cls) / n_s)
+    aliases = harm[:, None] + n_s * np.round((k_est[None, :] - harm[:, None]) / n_s)  # nearest k_est, per class
+    share = energy / np.where(energy.sum(axis=0) > 0, energy.sum(axis=0), 1.0)
+    distance = np.where(share >= share.max(axis=0) - HARMONIC_TIE, np.abs(aliases - k_est), np.inf)
+    harmonic = aliases[np.argmin(distance, axis=0), np.arange(len(lam))]
     resolved = lam + 1j * w * harmonic
-    real_mu = np.abs(mu.imag) <= 1e-12 * np.abs(mu)
-    resolved[real_mu] = resolved[real_mu].real + 1j * np.abs(resolved[real_mu].imag)
+    # a lone real multiplier has a real eigenvector, whose harmonics +-h tie: its frequency's sign is
+    # arbitrary, take it >= 0. Equal ones were rotated above into vectors of definite harmonic, e.g. the
+    # reactionless pair of an overdamped lag motion (z_c +- i z_s at +-2 Omega): one conjugate pair, one mode
+    lone = np.zeros(len(mu), dtype=bool)
+    lone[[c[0] for c in groups if len(c) == 1]] = True
+    real_lone = lone & (np.abs(mu.imag) <= 1e-12 * np.abs(mu))
+    resolved[real_lone] = resolved[real_lone].real + 1j * np.abs(resolved[real_lone].imag)
     return resolved, V[: system.n_dof]
 
 
