@@ -40,6 +40,11 @@ EIGEN_FACTOR = 4.0
 """A MAC near-tie (rival within MARGIN) is still a confident match when the eigenvalue moved this many
 times less to the chosen mode than to any rival: distinct modes whose shapes look alike under the
 mass-weighted MAC (five-blade groups on the soft H9) but whose frequencies are well apart."""
+EIGEN_TIE = 1e-6
+"""Weight of the eigenvalues' relative distance |lambda_new - lambda_old| / max(|lambda|) in the assignment:
+below every MAC difference that is not round-off, so it decides exact MAC ties only (the 2 Omega +- nu
+reactionless lag pair of a Floquet fan has one shape in the model's coordinates, MAC 1), which round-off
+decided."""
 CLUSTER_RTOL = 1e-3
 """Eigenvalues closer than this (relative) form a cluster matched as a subspace: the identical-blade
 modes, and the nearly equal cyclic pairs of the frozen H9 (Table 8 modes 14/15: 1.6e-5 apart)."""
@@ -140,7 +145,8 @@ def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_ol
           old_eigenvalues: np.ndarray | None = None) -> Step:
     """Assign reference shapes (previous speed) to the modes ``shapes`` of the next speed.
 
-    The assignment maximises the summed MAC (Hungarian); a match below ``mac_break`` ends its track.
+    The assignment maximises the summed MAC (Hungarian; exact ties to the nearer eigenvalue, EIGEN_TIE);
+    a match below ``mac_break`` ends its track.
     ``watch_old[i]`` says whether reference i is among the watched (lowest ``n_watch``) modes; only
     watched matches, or matches reaching a watched mode, count as ambiguous. Rivals inside the same
     cluster (new modes) or the same old cluster (``old_eigenvalues``) do not make a match ambiguous:
@@ -149,7 +155,11 @@ def match(ref: np.ndarray, shapes: np.ndarray, eigenvalues: np.ndarray, watch_ol
     cid = clusters(eigenvalues)
     old_cid = clusters(old_eigenvalues) if old_eigenvalues is not None else np.arange(ref.shape[1])
     s = similarity(ref, shapes, cid)
-    rows, cols = linear_sum_assignment(-s)
+    score = s
+    if old_eigenvalues is not None:
+        size = np.maximum(np.maximum(np.abs(old_eigenvalues)[:, None], np.abs(eigenvalues)[None, :]), ZERO_RAD_S)
+        score = s - EIGEN_TIE * np.abs(eigenvalues[None, :] - old_eigenvalues[:, None]) / size
+    rows, cols = linear_sum_assignment(-score)
     cols = _within_clusters(ref, shapes, cid, rows, cols)
     keep = s[rows, cols] >= mac_break
     n_ref = ref.shape[1]
