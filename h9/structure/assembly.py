@@ -6,7 +6,7 @@ import math
 
 import scipy.linalg as sla
 
-from h9.config import ModelConfig
+from h9.config import BladeConfig, ModelConfig
 from h9.linear import LinearSystem
 from h9.structure.blade import BladeMatrices, blade_matrices
 
@@ -18,30 +18,36 @@ def blade_azimuths(cfg: ModelConfig) -> tuple[float, ...]:
     return tuple(psi1 + 2.0 * math.pi * k / n for k in range(n))
 
 
-def rotor_blade(cfg: ModelConfig) -> BladeMatrices:
-    """The matrices of one blade of the rotor of ``cfg``."""
-    assert cfg.blade is not None
-    return blade_matrices(cfg.blade, cfg.rotor.pitch_deg, cfg.rotor.delta3_deg)
+def rotor_blades(cfg: ModelConfig) -> tuple[BladeMatrices, ...]:
+    """The matrices of every blade of the rotor of ``cfg`` (``cfg.blades``, blade 1 first).
+
+    Each distinct blade is assembled once and shared, so equal blades get the very same arrays (a
+    per-blade list with equal entries gives bitwise the scalar result)."""
+    built: dict[BladeConfig, BladeMatrices] = {}
+    for blade in cfg.blades:
+        if blade not in built:
+            built[blade] = blade_matrices(blade, cfg.rotor.pitch_deg, cfg.rotor.delta3_deg)
+    return tuple(built[blade] for blade in cfg.blades)
 
 
 def blades_on_fixed_hub(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
-    """``n_blades`` identical blades on a hub turning at ``speed_hz`` (Hz) about a fixed axis.
+    """The ``n_blades`` blades of ``cfg.blades`` on a hub turning at ``speed_hz`` (Hz) about a fixed axis.
 
     The system is time-invariant in the rotating frame, so the frozen analysis is exact here.
     """
     omega = 2.0 * math.pi * speed_hz
-    bm = rotor_blade(cfg)
-    M, D, K = bm.at(omega)
-    n = cfg.rotor.n_blades
+    bms = rotor_blades(cfg)
+    matrices = {id(bm): bm.at(omega) for bm in bms}
+    M, D, K = zip(*(matrices[id(bm)] for bm in bms))
     return LinearSystem(
-        M=sla.block_diag(*[M] * n),
-        D=sla.block_diag(*[D] * n),
-        K=sla.block_diag(*[K] * n),
-        dofs=bm.dofs.on_blades(n),
+        M=sla.block_diag(*M),
+        D=sla.block_diag(*D),
+        K=sla.block_diag(*K),
+        dofs=bms[0].dofs.on_blades(len(bms)),
         omega_rad_s=omega,
         blade_azimuths_rad=blade_azimuths(cfg),
-        meta={"model": cfg.name, "method": "fem", "n_elements": len(bm.node_x) - 1,
-              "tension": cfg.blade.tension if cfg.blade else None},
+        meta={"model": cfg.name, "method": "fem", "n_elements": len(bms[0].node_x) - 1,
+              "tension": cfg.blade.tension if cfg.blade else None, "identical_blades": cfg.identical_blades},
     )
 
 

@@ -7,7 +7,14 @@ new DOF. The flap hinge axis is (sin d3, cos d3, 0) (skewed by delta3 in the rot
 hinge axis is z. The pitch bearing is locked: it only marks where the pitch alpha0 starts.
 
 All matrices are in the rotating hub frame with the blade along +x. ``BladeMatrices.at(omega)``
-gives M, D = Omega G and K = K0 + Omega^2 K2, which holds exactly for this model.
+gives M, D = Omega G + D_d and K = K0 + Omega^2 K2, which holds exactly for this model.
+
+Damping (docs/damping.md), D_d = beta K0 + c e_lag e_lag^T, both 0 by default:
+
+* structural: stiffness-proportional on the elastic stiffness K0 only (not on the centrifugal terms),
+  beta = 2 zeta / omega_ref with omega_ref the blade's first non-rotating elastic flap mode
+  (:func:`reference_flap_rad_s`), so that this mode gets the damping ratio zeta;
+* lag damper: c (N m s/rad) on the lag hinge angle, the relative rotation about the hinge axis.
 """
 
 from __future__ import annotations
@@ -16,9 +23,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg as sla
 
+from h9.canonical import null_columns
 from h9.config import BladeConfig
-from h9.linear import Dofs
+from h9.linear import FAMILIES, Dofs
 from h9.structure.beam import NODE_DOFS, element_matrices
 from h9.structure.sections import centrifugal_tension, section_at, translational_only
 
@@ -52,7 +61,8 @@ class BladeMatrices:
     Kw (spin softening and propeller moment, from the kinetic energy), KN (centrifugal tension: geometric
     and trapeze stiffness, from the strain energy). ``T`` maps reduced DOFs to the "full" DOFs (6 per
     node copy, root node included), where ``full_M``, ``full_Mt`` (translational mass only), ``full_C``
-    and ``full_Kw`` live and ``copy_x`` gives the radius of every node copy.
+    and ``full_Kw`` live and ``copy_x`` gives the radius of every node copy. ``damping`` (reduced DOFs, SI)
+    is the Omega-independent damping D_d: structural beta K0 plus the lag damper (module docstring).
     """
 
     M: np.ndarray
@@ -71,6 +81,8 @@ class BladeMatrices:
     copy_x: np.ndarray
     spin_moment: np.ndarray
     """2 x n reduced: int J_yz theta_y, int J_yz theta_z (see beam.ElementMatrices.spin_moment)"""
+    damping: np.ndarray
+    """D_d, reduced (:func:`damping_matrix`)"""
 
     @property
     def G(self) -> np.ndarray:
@@ -79,7 +91,42 @@ class BladeMatrices:
 
     def at(self, omega: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """M, D, K (SI) at rotor speed ``omega`` (rad/s) on a hub turning about a fixed axis."""
-        return self.M, omega * self.G, self.K0 + omega**2 * (self.Kw + self.KN)
+        return self.M, omega * self.G + self.damping, self.K0 + omega**2 * (self.Kw + self.KN)
+
+
+def reference_flap_rad_s(M: np.ndarray, K0: np.ndarray, families: tuple[str, ...]) -> float:
+    """Frequency (rad/s) of the first non-rotating elastic flap mode of the blade (M, K0 reduced).
+
+    The modes of (K0, M) in ascending order; skipped are the zero modes (one per free hinge at rest:
+    |omega|^2 within what relative errors of 1e-10 in the entries of K0 make of its Rayleigh quotient,
+    :func:`h9.canonical.null_columns`, a per-mode bound that does not depend on the stiffest mode) and
+    modes whose largest kinetic-energy share (x_f^T M_ff x_f per DOF family, as the mode labels) is not
+    flap. The frequency is the Rayleigh quotient of the mode (the eigenvalue itself carries an absolute
+    error of eps times the stiffest, axial, eigenvalue)."""
+    w2, phi = sla.eigh(K0, M)
+    zero = null_columns(np.sqrt(np.abs(w2)), phi, M, K0)
+    fam = np.asarray(families)
+    energy = np.stack([np.einsum("ij,ij->j", phi[fam == f], M[np.ix_(fam == f, fam == f)] @ phi[fam == f])
+                       for f in FAMILIES], axis=1)
+    flap = np.argmax(energy, axis=1) == FAMILIES.index("F")
+    candidates = np.flatnonzero(~zero & flap)
+    if len(candidates) == 0:
+        raise ValueError("the blade has no elastic flap mode at rest")
+    x = phi[:, candidates[0]]
+    return float(np.sqrt((x @ K0 @ x) / (x @ M @ x)))
+
+
+def damping_matrix(blade: BladeConfig, M: np.ndarray, K0: np.ndarray, dofs: Dofs) -> np.ndarray:
+    """D_d (reduced DOFs): beta K0 with beta = 2 zeta / omega_ref (:func:`reference_flap_rad_s`), plus
+    ``lag_damper_nms_rad`` on the lag hinge angle; zero without structural damping and lag damper."""
+    D = np.zeros_like(M)
+    zeta = blade.structural_damping_ratio
+    if zeta > 0:
+        D += (2.0 * zeta / reference_flap_rad_s(M, K0, dofs.families)) * K0
+    if blade.lag_damper_nms_rad > 0:
+        lag = dofs.labels.index("lag_hinge")
+        D[lag, lag] += blade.lag_damper_nms_rad
+    return D
 
 
 def blade_matrices(
@@ -167,13 +214,15 @@ def blade_matrices(
     def reduce(A: np.ndarray) -> np.ndarray:
         return T.T @ A @ T
 
+    M_r, K0_r = reduce(M), reduce(K0)
+    dofs = Dofs.blade(names, families, positions)
     return BladeMatrices(
-        M=reduce(M),
+        M=M_r,
         C=reduce(C),
-        K0=reduce(K0),
+        K0=K0_r,
         Kw=reduce(Kw),
         KN=reduce(KN),
-        dofs=Dofs.blade(names, families, positions),
+        dofs=dofs,
         node_x=x,
         T=T,
         full_M=M,
@@ -182,4 +231,5 @@ def blade_matrices(
         full_Kw=Kw,
         copy_x=np.array([x[i] for i, _ in copies]),
         spin_moment=spin_moment @ T,
+        damping=damping_matrix(blade, M_r, K0_r, dofs),
     )

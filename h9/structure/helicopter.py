@@ -20,16 +20,27 @@ squared) are added with the blade's translational mass. M' and C' are taken by a
 difference in time. Evaluated at one instant this is the paper's frozen linearization; ``at_azimuth``
 gives the same at any other rotor azimuth (for Floquet).
 
+Every blade has its own matrices (``cfg.blades``; equal blades share one assembly, so a symmetric
+rotor's blocks are bitwise equal): its blocks of M, C, E, K_V and D, its part of the rotor's rigid-body
+inertia and so of the suspension's m_i and the total mass properties (of the rotor at rotor.azimuth_deg:
+a dissimilar rotor's depend on where its blades stand; they stay constant over ``at_azimuth``). As in
+:mod:`h9.structure.rigid_rotor`, a dissimilar rotor's matrices are the homogeneous part only (its imbalance
+forces are not modelled).
+
 Suspension stiffness, eq. (3): c_i = m_i (2 pi f_s c^_i)^2 with m_i the rotor mass (u, v, w) and the
 rotor's moments of inertia about the suspension point (alpha, beta, gamma), computed from the blade
-mass matrices. Free-body springs at the total CG: translations along the basic axes with the total
-mass, rotations about the principal axes with the principal inertias. The tail rotor adds only its
-spin: the gyroscopic matrix -[h]x on the fuselage rotation rates, h = J_s Omega_tr (+-e_y).
+mass matrices; suspension dampers d_i = 2 zeta_i m_i (2 pi f_s c^_i) with the same m_i. Free-body springs
+at the total CG: translations along the basic axes with the total mass, rotations about the principal
+axes with the principal inertias. The tail rotor adds only its spin: the gyroscopic matrix -[h]x on the
+fuselage rotation rates, h = J_s Omega_tr (+-e_y). The blades' own damping (lag dampers, structural
+damping; :class:`h9.structure.blade.BladeMatrices`) acts on their relative DOFs, so it enters D as their
+diagonal blocks, as the suspension dampers do on the suspension DOFs (docs/damping.md).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -37,7 +48,7 @@ import numpy as np
 from h9.config import ModelConfig
 from h9.linear import Dofs, LinearSystem
 from h9.rigid_body import principal_axes, rigid_body_mass, skew
-from h9.structure.assembly import blade_azimuths, rotor_blade
+from h9.structure.assembly import blade_azimuths, rotor_blades
 from h9.structure.blade import BladeMatrices
 
 FIXED_LABELS = ("fus.x", "fus.y", "fus.z", "fus.rx", "fus.ry", "fus.rz",
@@ -98,23 +109,62 @@ def hub_maps(cfg: ModelConfig) -> tuple[np.ndarray, np.ndarray]:
     return A_d, A_t
 
 
-def rotor_rigid_inertia(bm: BladeMatrices, fields: _BladeFields, cfg: ModelConfig, point: np.ndarray) -> np.ndarray:
-    """6 x 6 rigid-body mass matrix of the (non-spinning) rotor for translation/rotation about ``point``."""
+def rotor_rigid_inertia(blades: Sequence[BladeMatrices], fields: Sequence[_BladeFields], azimuths: Sequence[float],
+                        point: np.ndarray) -> np.ndarray:
+    """6 x 6 rigid-body mass matrix of the (non-spinning) rotor for translation/rotation about ``point``:
+    the sum over the blades (matrices and rigid fields, blade 1 first) at their ``azimuths`` (rad)."""
     Mr = np.zeros((6, 6))
-    for psi in blade_azimuths(cfg):
+    for bm, fl, psi in zip(blades, fields, azimuths, strict=True):
         R = _rz(psi)
         # a rigid motion (t, r) about point: blade-frame translation R^T (t + r x (O - point)), rotation R^T r
-        B = np.hstack([fields.translation @ R.T, fields.translation @ R.T @ (-skew(-point)) + fields.rotation @ R.T])
+        B = np.hstack([fl.translation @ R.T, fl.translation @ R.T @ (-skew(-point)) + fl.rotation @ R.T])
         Mr += B.T @ bm.full_M @ B
     return Mr
 
 
+def _suspension_rad_s(cfg: ModelConfig) -> np.ndarray:
+    """2 pi f_s c^_i (rad/s) of the six suspension DOFs, eq. (3)."""
+    assert cfg.suspension is not None
+    return 2.0 * math.pi * (cfg.suspension.factor * np.asarray(cfg.suspension.normalised_hz))
+
+
 def suspension_stiffness(cfg: ModelConfig, rotor_inertia: np.ndarray) -> np.ndarray:
     """Diagonal suspension stiffness (N/m, N m/rad) from eq. (3) with the rotor's m_i."""
+    return np.diag(rotor_inertia) * _suspension_rad_s(cfg) ** 2
+
+
+def suspension_damping(cfg: ModelConfig, rotor_inertia: np.ndarray) -> np.ndarray:
+    """Diagonal suspension dampers d_i = 2 zeta_i m_i (2 pi f_s c^_i) (N s/m, N m s/rad), the m_i of
+    :func:`suspension_stiffness`: zeta_i is the damping ratio of the one-DOF movement c^_i describes."""
     assert cfg.suspension is not None
-    m_i = np.diag(rotor_inertia)
-    f = cfg.suspension.factor * np.asarray(cfg.suspension.normalised_hz)
-    return m_i * (2.0 * math.pi * f) ** 2
+    return 2.0 * np.asarray(cfg.suspension.damping_ratios) * np.diag(rotor_inertia) * _suspension_rad_s(cfg)
+
+
+@dataclass(frozen=True)
+class _BladeForms:
+    """One blade's time-invariant pieces of :meth:`HelicopterModel.coupling_forms` at the model's Omega:
+    C0 = Omega full_C, E0 = -Omega^2 full_Kw and their products with the reduction T (TMf = T^T full_M,
+    TC0 = T^T C0, TC0t = T^T C0^T, TE0 = T^T E0, C0T = C0 T, E0T = E0 T)."""
+
+    bm: BladeMatrices
+    fields: _BladeFields
+    C0: np.ndarray
+    E0: np.ndarray
+    TMf: np.ndarray
+    TC0: np.ndarray
+    TC0t: np.ndarray
+    TE0: np.ndarray
+    C0T: np.ndarray
+    E0T: np.ndarray
+    lin_Mt_T: np.ndarray  # 3 x nb: sum m x e_j . u
+
+
+def _blade_forms(bm: BladeMatrices, fl: _BladeFields, w: float) -> _BladeForms:
+    C0 = w * bm.full_C
+    E0 = -(w**2) * bm.full_Kw
+    T = bm.T
+    return _BladeForms(bm, fl, C0, E0, T.T @ bm.full_M, T.T @ C0, T.T @ C0.T, T.T @ E0, C0 @ T, E0 @ T,
+                       fl.linear.T @ bm.full_Mt @ T)
 
 
 class HelicopterModel:
@@ -125,10 +175,13 @@ class HelicopterModel:
             raise ValueError("the helicopter model needs [blade], [fuselage] and [suspension]")
         self.cfg = cfg
         self.omega = 2.0 * math.pi * speed_hz
-        self.bm = rotor_blade(cfg)
-        self.fields = _blade_fields(self.bm)
+        self.blades = rotor_blades(cfg)
+        fields = {id(bm): _blade_fields(bm) for bm in self.blades}
+        self.fields = tuple(fields[id(bm)] for bm in self.blades)
+        forms = {id(bm): _blade_forms(bm, fields[id(bm)], self.omega) for bm in self.blades}
+        self._forms = tuple(forms[id(bm)] for bm in self.blades)
         self.A_d, self.A_t = hub_maps(cfg)
-        self.nb = len(self.bm.dofs)
+        self.nb = len(self.blades[0].dofs)
         self.n_blades = cfg.rotor.n_blades
         self.n = NF + self.n_blades * self.nb
         self._constant_parts()
@@ -136,7 +189,7 @@ class HelicopterModel:
     # ---- parts that do not depend on time ---------------------------------------------------------
 
     def _constant_parts(self) -> None:
-        cfg, bm, w = self.cfg, self.bm, self.omega
+        cfg, w = self.cfg, self.omega
         fus, sus = cfg.fuselage, cfg.suspension
         assert fus is not None and sus is not None
         n = self.n
@@ -145,27 +198,32 @@ class HelicopterModel:
         self.M0[:6, :6] = rigid_body_mass(fus.mass_kg, np.asarray(fus.cg_m), np.diag(fus.inertia_kg_m2))
         # potential energy: blades (relative DOFs), suspension, free-body springs
         self.KV = np.zeros((n, n))
-        kb = bm.K0 + w**2 * bm.KN
-        for k in range(self.n_blades):
+        kb = {id(bm): bm.K0 + w**2 * bm.KN for bm in self.blades}
+        for k, bm in enumerate(self.blades):
             s = self._blade_slice(k)
-            self.KV[s, s] = kb
+            self.KV[s, s] = kb[id(bm)]
         point = np.asarray(sus.point_m)
-        self.rotor_inertia_at_suspension = rotor_rigid_inertia(bm, self.fields, cfg, point)
+        self.rotor_inertia_at_suspension = rotor_rigid_inertia(self.blades, self.fields, blade_azimuths(cfg), point)
         c = suspension_stiffness(cfg, self.rotor_inertia_at_suspension)
         self.KV[6:12, 6:12] += np.diag(c)
         self.KV[:6, :6] += self._free_body_springs()
-        # tail-rotor gyroscopics on the fuselage rotation rates
-        self.G_tail = np.zeros((n, n))
+        # constant part of D: tail-rotor gyroscopics on the fuselage rotation rates, suspension dampers,
+        # the blades' own dampers (relative DOFs)
+        self.D_const = np.zeros((n, n))
         tr = cfg.tail_rotor
         if tr is not None and tr.spinning:
             h = tr.spin_sign * tr.spin_inertia_kg_m2 * tr.speed_ratio * w * np.array([0.0, 1.0, 0.0])
-            self.G_tail[3:6, 3:6] = -skew(h)
+            self.D_const[3:6, 3:6] = -skew(h)
+        self.D_const[6:12, 6:12] += np.diag(suspension_damping(cfg, self.rotor_inertia_at_suspension))
+        for k, bm in enumerate(self.blades):
+            s = self._blade_slice(k)
+            self.D_const[s, s] += bm.damping
 
     def total_mass_properties(self) -> tuple[float, np.ndarray, np.ndarray]:
         """Total mass (kg), CG (m) and inertia about the CG in basic axes (kg m^2) of the non-spinning H9."""
         fus = self.cfg.fuselage
         assert fus is not None
-        Mr = rotor_rigid_inertia(self.bm, self.fields, self.cfg, np.zeros(3))
+        Mr = rotor_rigid_inertia(self.blades, self.fields, blade_azimuths(self.cfg), np.zeros(3))
         Mt = rigid_body_mass(fus.mass_kg, np.asarray(fus.cg_m), np.diag(fus.inertia_kg_m2)) + Mr
         m = Mt[0, 0]
         cg = np.array([Mt[5, 1], Mt[3, 2], Mt[4, 0]]) / m  # M_theta_d = m [cg]x
@@ -196,10 +254,11 @@ class HelicopterModel:
         M = self.M0.copy()
         C = np.zeros_like(M)
         E = np.zeros_like(M)
-        Mbb, Cbb, Ebb = self.bm.M, self.omega * self.bm.C, -(self.omega**2) * self.bm.Kw
-        for k in range(self.n_blades):
+        w = self.omega
+        blocks = {id(bm): (bm.M, w * bm.C, -(w**2) * bm.Kw) for bm in self.blades}
+        for k, bm in enumerate(self.blades):
             b = self._blade_slice(k)
-            M[b, b], C[b, b], E[b, b] = Mbb, Cbb, Ebb
+            M[b, b], C[b, b], E[b, b] = blocks[id(bm)]
         return M, C, E
 
     def coupling_forms(self, t: float, psi1: float) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -208,24 +267,18 @@ class HelicopterModel:
         For each form X the pair (X[f, :], X[b, f]) with f the 12 fixed-frame DOFs and b all blade DOFs;
         the rest of X is constant (``_constant_kinetic_forms``).
         """
-        w, bm, fl = self.omega, self.bm, self.fields
+        w = self.omega
         n, nbt = self.n, self.n - NF
         Mr, Cr, Er = (np.zeros((NF, n)) for _ in range(3))
         Mc, Cc, Ec = (np.zeros((nbt, NF)) for _ in range(3))
-        Mf, Mt = bm.full_M, bm.full_Mt
-        C0 = w * bm.full_C
-        E0 = -(w**2) * bm.full_Kw
-        T = bm.T
         f = slice(0, NF)
         La = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])  # La eta = e_y x eta
         Lc = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 0.0, 0.0]])  # (La eta) x e_z
         Sb = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
         De = np.diag([1.0, 0.0, 1.0])
         wz = w * skew(np.array([0.0, 0.0, 1.0]))
-        TMf, TC0, TC0t, TE0 = T.T @ Mf, T.T @ C0, T.T @ C0.T, T.T @ E0
-        C0T, E0T = C0 @ T, E0 @ T
-        lin_Mt_T = fl.linear.T @ Mt @ T  # 3 x nb: sum m x e_j . u
-        for k in range(self.n_blades):
+        for k, bf in enumerate(self._forms):
+            fl, Mf, T = bf.fields, bf.bm.full_M, bf.bm.T
             psi = psi1 + w * t + 2.0 * math.pi * k / self.n_blades
             Rt = _rz(psi).T
             Rt_dot = -wz @ Rt
@@ -234,32 +287,32 @@ class HelicopterModel:
             Pd = fl.translation @ Rt_dot @ self.A_d + fl.rotation @ Rt_dot @ self.A_t
             b = self._blade_slice(k)
             bc = slice(b.start - NF, b.stop - NF)
-            MP, MPd, C0P, E0P = Mf @ P, Mf @ Pd, C0 @ P, E0 @ P
+            MP, MPd, C0P, E0P = Mf @ P, Mf @ Pd, bf.C0 @ P, bf.E0 @ P
             # M = Q^T M Q with Q = [P, T]
             Mr[:, f] += P.T @ MP
             Mr[:, b] += MP.T @ T
-            Mc[bc] += TMf @ P
+            Mc[bc] += bf.TMf @ P
             # C = Q^T M Q' + Q^T C0 Q  (Q' has only the fixed columns Pd)
             Cr[:, f] += P.T @ MPd + P.T @ C0P
-            Cr[:, b] += P.T @ C0T
-            Cc[bc] += TMf @ Pd + TC0 @ P
+            Cr[:, b] += P.T @ bf.C0T
+            Cc[bc] += bf.TMf @ Pd + bf.TC0 @ P
             # E = Q'^T M Q' + Q'^T C0 Q + Q^T C0^T Q' + Q^T E0 Q
-            Er[:, f] += Pd.T @ MPd + Pd.T @ C0P + P.T @ (C0.T @ Pd) + P.T @ E0P
-            Er[:, b] += Pd.T @ C0T + P.T @ E0T
-            Ec[bc] += TC0t @ Pd + TE0 @ P
+            Er[:, f] += Pd.T @ MPd + Pd.T @ C0P + P.T @ (bf.C0.T @ Pd) + P.T @ E0P
+            Er[:, b] += Pd.T @ bf.C0T + P.T @ bf.E0T
+            Ec[bc] += bf.TC0t @ Pd + bf.TE0 @ P
             # second order, translational mass: eta = Rt A_t q_f (hub rotation in blade axes)
             Et = Rt @ self.A_t  # 3 x 12
             # (a) m v0.(eta' x u) and (d) m v0.(eta x u'), v0 = Omega x e_y
-            Cfb = w * Et.T @ La.T @ lin_Mt_T
+            Cfb = w * Et.T @ La.T @ bf.lin_Mt_T
             Cr[:, b] += Cfb
             Cc[bc] += Cfb.T
             # (c) m v0.(eta x (Omega e_z x u)) = -Omega^2 sum m x u_y eta_z
-            Efb = w**2 * Et.T @ Lc.T @ lin_Mt_T
+            Efb = w**2 * Et.T @ Lc.T @ bf.lin_Mt_T
             Er[:, b] += Efb
             Ec[bc] += Efb.T
             # (f) the section's spin moment Omega^2 J_yz (about x; nonzero with pitch) times the second-order
             # part 1/2 eta x theta of the composed section rotation: 1/2 Omega^2 J_yz (eta_y theta_z - eta_z theta_y)
-            Efb = 0.5 * w**2 * Et.T @ np.vstack([np.zeros(self.nb), bm.spin_moment[1], -bm.spin_moment[0]])
+            Efb = 0.5 * w**2 * Et.T @ np.vstack([np.zeros(self.nb), bf.bm.spin_moment[1], -bf.bm.spin_moment[0]])
             Er[:, b] += Efb
             Ec[bc] += Efb.T
             # (b) 1/2 Omega I2 (eta'_x eta_y + eta'_y eta_x) and (e) -1/2 Omega^2 I2 (eta_x^2 + eta_z^2)
@@ -294,7 +347,7 @@ class HelicopterModel:
             Cd = full(zero, rate(1, 0), rate(1, 1))
         else:
             Md = Cd = zero
-        D = Md + C - C.T + self.G_tail
+        D = Md + C - C.T + self.D_const
         K = Cd - E + self.KV
         M = 0.5 * (M + M.T)
         n_bl = self.n_blades
@@ -302,11 +355,12 @@ class HelicopterModel:
             M=M,
             D=D,
             K=K,
-            dofs=Dofs.fixed(FIXED_LABELS, FIXED_FAMILY) + self.bm.dofs.on_blades(n_bl),
+            dofs=Dofs.fixed(FIXED_LABELS, FIXED_FAMILY) + self.blades[0].dofs.on_blades(n_bl),
             omega_rad_s=self.omega,
             blade_azimuths_rad=tuple(psi1 + 2.0 * math.pi * k / n_bl for k in range(n_bl)),
-            meta={"model": self.cfg.name, "method": "fem", "n_elements": len(self.bm.node_x) - 1,
+            meta={"model": self.cfg.name, "method": "fem", "n_elements": len(self.blades[0].node_x) - 1,
                   "tension": self.cfg.blade.tension if self.cfg.blade else None,
+                  "identical_blades": self.cfg.identical_blades,
                   "suspension_stiffness": suspension_stiffness(self.cfg, self.rotor_inertia_at_suspension).tolist()},
             at_azimuth=self.system,
         )

@@ -40,6 +40,7 @@ def coleman_system(
     """Linear periodic ground-resonance system at the instant where blade k is at ``azimuths_rad[k]``.
 
     DOFs: ``hub.x``, ``hub.y`` (m, family U) then ``b{k}.lag_hinge`` (rad, family L).
+    ``meta["identical_blades"]``: whether all ``blades`` are equal (MBC needs it).
     """
     n = len(blades)
     if len(azimuths_rad) != n:
@@ -79,7 +80,8 @@ def coleman_system(
             np.array([b.hinge_offset_m for b in blades])),
         omega_rad_s=float(omega_rad_s),
         blade_azimuths_rad=tuple(float(a) for a in psi),
-        meta={"model": name, "method": "fem", "kind": "ground_resonance"},
+        meta={"model": name, "method": "fem", "kind": "ground_resonance",
+              "identical_blades": all(b == blades[0] for b in blades)},
         at_azimuth=at_azimuth,
     )
 
