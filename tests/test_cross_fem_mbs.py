@@ -8,9 +8,14 @@ from h9.analysis import analyse
 from h9.build import linear_system
 
 
-@pytest.fixture(scope="module")
-def systems():
-    cfg = config.load("h9")
+DAMPED = {"blade.lag_damper_nms_rad": 2000.0, "blade.structural_damping_ratio": 0.01,
+          "suspension.damping_ratio": 0.02}
+"""Issue 14: every damper of both sides at once (each side damps in its own model)."""
+
+
+@pytest.fixture(scope="module", params=["undamped", "damped"])
+def systems(request):
+    cfg = config.load("h9", DAMPED if request.param == "damped" else None)
     return {m: linear_system(cfg, 6.0, m) for m in ("fem", "mbs")}
 
 
