@@ -359,6 +359,28 @@ class HubSupportConfig:
 
 
 @dataclass(frozen=True)
+class AeroConfig:
+    """Quasi-steady strip-theory aerodynamics of the elastic blades in hover (no ``[aero]``: none)."""
+
+    air_density_kg_m3: float = _positive(1.225)
+    lift_slope_per_rad: float = _positive(5.73, doc="2-D lift-curve slope a")
+    chord_m: float | None = _positive(None, doc="aerodynamic chord c; default blade.width_m")
+    tip_loss: float = _positive(0.97, doc="B: lift up to B R")
+    root_cutout_m: float = _nonneg(0.0, doc="no lift inboard of this radius")
+    drag_coefficient: float = _nonneg(0.01, doc="profile drag cd0")
+    inflow: Literal["momentum"] | float = _any(
+        "momentum", doc='"momentum": uniform inflow of the trimmed hover thrust; or the inflow ratio lambda')
+
+    def validate(self, file: str | None) -> None:
+        if self.tip_loss > 1.0:
+            raise ConfigError(f"must lie in (0, 1] (lift up to B R), got {self.tip_loss:g}", file=file,
+                              key="aero.tip_loss")
+        if not isinstance(self.inflow, str) and not 0.0 <= self.inflow < 1.0:
+            raise ConfigError(f"an inflow ratio lambda = v_i / (Omega R) must lie in [0, 1), got {self.inflow:g}",
+                              file=file, key="aero.inflow")
+
+
+@dataclass(frozen=True)
 class ModelConfig:
     """A whole model file. Which sections are present decides the model:
 
@@ -375,6 +397,7 @@ class ModelConfig:
     suspension: SuspensionConfig | None = None
     tail_rotor: TailRotorConfig | None = None
     hub_support: HubSupportConfig | None = None
+    aero: AeroConfig | None = None
     per_blade: tuple[tuple[str, tuple[float, ...]], ...] = ()
     """Per-blade values given as lists, ``(("blade.density_kg_m3", (2796.0, ..., 2850.0)), ...)``; ``blade`` and
     ``rigid_blade`` hold blade 1's values, :attr:`blades` and :attr:`rigid_blades` every blade's."""
@@ -430,6 +453,7 @@ SECTIONS: dict[str, type] = {
     "suspension": SuspensionConfig,
     "tail_rotor": TailRotorConfig,
     "hub_support": HubSupportConfig,
+    "aero": AeroConfig,
 }
 
 
@@ -463,7 +487,14 @@ def _coerce(value: Any, tp: Any, key: str, file: str | None) -> Any:
         sequences = [a for a in args if typing.get_origin(a) is tuple]
         if isinstance(value, list | tuple) and sequences:  # float | Vec6: a list takes the tuple form
             return _coerce(value, sequences[0], key, file)
-        return _coerce(value, args[0], key, file)
+        if len(args) == 1:
+            return _coerce(value, args[0], key, file)
+        for arg in args:  # Literal["momentum"] | float: the first form that fits
+            try:
+                return _coerce(value, arg, key, file)
+            except ConfigError:
+                continue
+        raise ConfigError(f"must be {_type_name(tp)}, got {value!r}", file=file, key=key)
     if origin is Literal:
         if value not in typing.get_args(tp):
             choices = ", ".join(repr(a) for a in typing.get_args(tp))
@@ -597,6 +628,13 @@ def _validate_model(cfg: ModelConfig, file: str | None) -> None:
         raise ConfigError("a [rigid_blade] model needs a [hub_support] section", file=file, key="hub_support")
     if cfg.fuselage is not None and cfg.suspension is None:
         raise ConfigError("a [fuselage] model needs a [suspension] section", file=file, key="suspension")
+    if cfg.aero is not None:
+        if cfg.blade is None:
+            raise ConfigError("[aero] needs elastic blades ([blade])", file=file, key="aero")
+        radius = cfg.blade.length_m
+        if not cfg.aero.root_cutout_m < cfg.aero.tip_loss * radius:
+            raise ConfigError(f"must lie inboard of the lifting tip B R = {cfg.aero.tip_loss * radius:g} m, got "
+                              f"{cfg.aero.root_cutout_m:g}", file=file, key="aero.root_cutout_m")
     if cfg.fuselage is None:
         for s in ("suspension", "tail_rotor"):
             if getattr(cfg, s) is not None:
@@ -760,8 +798,8 @@ def _merge_overrides(data: dict[str, Any], overrides: dict[str, Any], source: st
         if section not in SECTIONS:
             raise ConfigError(f"unknown section{_suggest(section, SECTIONS)}", file=source, key=dotted)
         if section not in data:
-            if section == "rotor":
-                data["rotor"] = {}
+            if section in ("rotor", "aero"):  # all-default sections: --set aero.KEY=... switches aerodynamics on
+                data[section] = {}
             else:
                 raise ConfigError(f"this model has no [{section}] section", file=source, key=dotted)
         data[section][name] = value

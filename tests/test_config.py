@@ -375,3 +375,20 @@ def test_suspension_damping_scalar_or_six():
     six = (0.01, 0.02, 0.03, 0.04, 0.05, 0.06)
     assert config.load("h9", {"suspension.damping_ratio": list(six)}).suspension.damping_ratios == six
     assert config.load("h9").suspension.damping_ratios == (0.0,) * 6
+
+
+def test_aero_section_defaults_forms_and_errors():
+    assert config.load("h9").aero is None
+    cfg = config.load("h9", {"aero.inflow": "momentum"})
+    assert cfg.aero == config.AeroConfig() and cfg.aero.chord_m is None and cfg.aero.tip_loss == 0.97
+    assert config.load("h9", {"aero.inflow": 0.05}).aero.inflow == 0.05
+    for key, value, fragment in (("aero.inflow", "uniform", "must be 'momentum' or"),
+                                 ("aero.inflow", 1.5, "must lie in [0, 1)"),
+                                 ("aero.tip_loss", 1.2, "must lie in (0, 1]"),
+                                 ("aero.root_cutout_m", 7.9, "inboard of the lifting tip"),
+                                 ("aero.lift_slope", 6.0, "unknown key")):
+        with pytest.raises(config.ConfigError) as err:
+            config.load("h9", {key: value})
+        assert key in str(err.value) and fragment in str(err.value) and "h9.toml" in str(err.value)
+    with pytest.raises(config.ConfigError, match=r"\[aero\] needs elastic blades"):
+        config.load("ground_resonance", {"aero.inflow": 0.05})

@@ -7,7 +7,6 @@ from h9 import config
 from h9.analysis import analyse
 from h9.build import linear_system
 
-
 DAMPED = {"blade.lag_damper_nms_rad": 2000.0, "blade.structural_damping_ratio": 0.01,
           "suspension.damping_ratio": 0.02}
 """Issue 14: every damper of both sides at once (each side damps in its own model)."""
