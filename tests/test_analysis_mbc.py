@@ -104,8 +104,11 @@ def test_mbc_refuses_what_it_cannot_do() -> None:
     with pytest.raises(NotApplicable, match="equally spaced"):
         mbc.mbc_system(uneven)
     dissimilar = rotor(5, blades=[BLADE] * 4 + [replace(BLADE, lag_damping_nms_rad=1500.0)])
-    with pytest.raises(NotApplicable, match="not time-invariant"):
+    with pytest.raises(NotApplicable, match="^MBC is exact only for identical blades"):  # marked by the model
         mbc.mbc_system(dissimilar)
+    unmarked = replace(dissimilar, meta={k: v for k, v in dissimilar.meta.items() if k != "identical_blades"})
+    with pytest.raises(NotApplicable, match="not time-invariant"):  # found by the time-variance check
+        mbc.mbc_system(unmarked)
     with pytest.raises(ValueError, match="unknown frame"):
         analyse(rotor(5), "mbc", frame="inertial")
 

@@ -127,8 +127,6 @@ def test_structural_damping_on_its_reference_mode_and_above() -> None:
     assert len(slow) > 100 and np.all(slow >= -2.0 / beta)
 
 
-@pytest.mark.xfail(strict=True, reason="h9/analysis/reduction.py: blade_modes takes the lowest modes by frequency, "
-                   "and the real eigenvalues of the modes stiffness-proportional damping overdamps come first")
 def test_blade_reduction_keeps_the_low_modes_of_a_structurally_damped_blade() -> None:
     """--blade-modes on a blade with structural damping: the reduced system should keep its lowest
     oscillating modes (as it does for the undamped and the lag-damped blade)."""
