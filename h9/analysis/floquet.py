@@ -9,9 +9,12 @@ kinetic energy decides, lambda + i h Omega (equally strong ones: HARMONIC_TIE). 
 that is judged set the frame:
 
 * ``fixed``: multiblade coordinates z = T(psi)^-1 q (any N >= 3 equally spaced blades, identical or
-  not), so modes come out at fixed-frame frequencies, as MBC gives them (dissimilar blades: modes that
+  not), so modes come out at fixed-frame frequencies, as MBC gives them. Dissimilar blades: modes that
   no harmonic dominates, such as one blade's own, have no fixed-frame frequency of their own; they get
-  the harmonic nearest their energy-weighted mean);
+  one by the rule of HARMONIC_TIE. Where such modes are nearly degenerate (blade modes a damper hardly
+  touches: multipliers 2e-7 apart on the H9 with one lag damper out) their eigenvectors, and with them
+  the harmonic, can follow round-off (one of 69 modes under a 1e-13 perturbation); the rotating frame
+  has no such choice (the same H9: every mode within 2e-8);
 * ``rotating``: the model's own mixed coordinates (blade DOFs relative to the rotating hub, fixed-frame
   DOFs inertial), as the frozen analysis reports them. Rotors with N < 3 or unequally spaced blades
   always use these.
@@ -66,9 +69,11 @@ accurate to about 1e-6 relative."""
 
 HARMONIC_TIE = 1e-3
 """Harmonics whose kinetic-energy shares of a mode lie within this of the largest are equally strong; of
-those, the one nearest the eigenvector's own velocity/displacement estimate decides (:func:`exponents`). A
-mode of one blade alone (dissimilar blades) has equal shares in every multiblade harmonic, which round-off
-would otherwise order; the estimate, their energy-weighted mean, picks harmonic 0 (its rotating frequency)."""
+those, the one nearest the eigenvector's own velocity/displacement estimate decides, and where that ties too
+(to HARMONIC_TIE), the lowest frequency (:func:`exponents`). Dissimilar blades have such modes, which
+round-off would otherwise order: one blade's own has equal shares in every multiblade harmonic (the estimate,
+their energy-weighted mean, picks harmonic 0: its rotating frequency); a standing pattern over the blades has
+equal shares at +h and -h (the lower of omega +- h Omega; a conjugate pair stays one)."""
 
 LEFT_OUT = (f"Floquet leaves out the modes that decay by more than a factor {1 / MULTIPLIER_FLOOR:.0e} per "
             "revolution: their multipliers are round-off of the monodromy matrix (all such modes are stable)")
@@ -224,7 +229,8 @@ def exponents(system: LinearSystem, mono: Monodromy, frame: Frame = "fixed") -> 
     aliases = harm[:, None] + n_s * np.round((k_est[None, :] - harm[:, None]) / n_s)  # nearest k_est, per class
     share = energy / np.where(energy.sum(axis=0) > 0, energy.sum(axis=0), 1.0)
     distance = np.where(share >= share.max(axis=0) - HARMONIC_TIE, np.abs(aliases - k_est), np.inf)
-    harmonic = aliases[np.argmin(distance, axis=0), np.arange(len(lam))]
+    frequency = np.where(distance <= distance.min(axis=0) + HARMONIC_TIE, np.abs(lam.imag + w * aliases), np.inf)
+    harmonic = aliases[np.argmin(frequency, axis=0), np.arange(len(lam))]
     resolved = lam + 1j * w * harmonic
     # a lone real multiplier has a real eigenvector, whose harmonics +-h tie: its frequency's sign is
     # arbitrary, take it >= 0. Equal ones were rotated above into vectors of definite harmonic, e.g. the
