@@ -391,3 +391,17 @@ def test_reduction_to_every_blade_dof_is_the_full_floquet() -> None:
     B = red.meta["reduction_basis"][2:, 2:]
     assert np.count_nonzero(B - np.diag(np.diag(B))) == 0
     np.testing.assert_allclose(np.diag(B), np.diag(B)[0], rtol=1e-12)  # M perturbed by 1e-13 under --perturb
+
+
+def test_reduction_leaves_out_relaxation_modes_of_a_large_lag_damper() -> None:
+    """A 20 000 N m s/rad lag damper gives the hub-fixed blade a relaxation mode (-186 rad/s) whose shape is
+    stiff (Rayleigh frequency 1.2e7 rad/s); in the basis it became a spurious 1.2e7 rad/s oscillator of the
+    reduced H9 (Floquet refused: millions of steps). Without it the reduced system's fastest mode is that of
+    its blade modes, and its MBC growth rate is the full system's."""
+    system = linear_system(config.load("h9", {"blade.lag_damper_nms_rad": 20000.0}), 6.0)
+    reduced = reduction.reduce(system, 6)
+    fastest = np.max(np.abs(np.linalg.eigvals(reduced.state_matrix())))
+    assert fastest < 1e5
+    growth = [float(np.max(analyse(s, "mbc").eigenvalues.real)) for s in (reduced, system)]
+    assert growth[1] > 0.2  # still ground-resonance unstable: a real number to compare
+    assert abs(growth[0] / growth[1] - 1) < 5e-3  # measured 2.5e-3 at R = 4, 6.9e-4 at R = 6, 1.0e-4 at R = 8

@@ -35,6 +35,14 @@ mass or stiffness by far more)."""
 RANK_RTOL = 1e-8
 """Basis columns below this (relative to the strongest) are linearly dependent and dropped."""
 
+STIFF_RATIO = 100.0
+"""A hub-fixed mode whose displacement shape has a Rayleigh frequency sqrt(x^H K x / x^H M x) above this
+times the |lambda| of the n-th slowest mode is a relaxation mode (a stiff part relaxing through a damper,
+lambda ~ -k/c, shape of next to no mass: a lag damper of 20 000 N m s/rad on the H9 blade has one at
+-186 rad/s whose shape oscillates at 1.2e7 rad/s) and is not taken into the basis: projected on second-order
+coordinates it becomes a spurious oscillator at its Rayleigh frequency (1.2e7 rad/s: millions of Floquet
+steps). Undamped and lightly damped blades have none (Rayleigh frequency = |lambda|)."""
+
 
 def _blade_dofs(system: LinearSystem, blade: int) -> np.ndarray:
     """Positions of blade ``blade``'s DOFs (0-based), in blade_dof order."""
@@ -70,6 +78,16 @@ def _slowest(lam: np.ndarray, n_modes: int) -> np.ndarray:
     return np.sort(order[:cut])
 
 
+def _without_relaxation(shapes: np.ndarray, lam: np.ndarray, M: np.ndarray, K: np.ndarray, n_modes: int
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """The modes without the relaxation modes (:data:`STIFF_RATIO`)."""
+    scale = np.sort(np.abs(lam))[min(n_modes, len(lam)) - 1]
+    mass = np.einsum("ij,ij->j", shapes.conj(), M @ shapes).real
+    stiffness = np.abs(np.einsum("ij,ij->j", shapes.conj(), K @ shapes))
+    keep = stiffness <= (STIFF_RATIO * scale) ** 2 * mass
+    return shapes[:, keep], lam[keep]
+
+
 def blade_modes(system: LinearSystem, n_modes: int, blade: int = 0, width: int | None = None
                 ) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
     """Basis of blade ``blade``'s (0-based) ``n_modes`` slowest hub-fixed complex modes (:func:`_slowest`):
@@ -81,8 +99,9 @@ def blade_modes(system: LinearSystem, n_modes: int, blade: int = 0, width: int |
     next modes (:func:`_extended`).
     """
     idx = _blade_dofs(system, blade)
-    M = _blocks(system, idx)[0]
+    M, _, K = _blocks(system, idx)
     every, lam = _blade_shapes(system, idx)
+    every, lam = _without_relaxation(every, lam, M, K, n_modes)
     shapes = every[:, _slowest(lam, n_modes)]
     raw = np.hstack([shapes.real, shapes.imag])
     L = np.linalg.cholesky(0.5 * (M + M.T))
