@@ -1,4 +1,4 @@
-"""From a configuration to a LinearSystem, on either model side."""
+"""From a configuration to a LinearSystem, on one of the model sides (fem, mbs, fembs)."""
 
 from __future__ import annotations
 
@@ -9,12 +9,13 @@ from typing import Literal
 from h9.config import ModelConfig
 from h9.linear import LinearSystem
 
-Method = Literal["fem", "mbs"]
-METHODS: tuple[str, ...] = ("fem", "mbs")
+Method = Literal["fem", "mbs", "fembs"]
+METHODS: tuple[str, ...] = ("fem", "mbs", "fembs")
 
 
 def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> LinearSystem:
-    """Linearize the model ``cfg`` at main-rotor speed ``speed_hz`` (Hz) with the FEM or Exudyn side.
+    """Linearize the model ``cfg`` at main-rotor speed ``speed_hz`` (Hz) with the FEM side, the Exudyn side
+    (segment blades) or the FEMBS side (Exudyn tree with modally reduced FE blades, :mod:`h9.fembs`).
 
     A rotor system that does not bring its own ``at_azimuth`` gets one that rebuilds the model with
     ``rotor.azimuth_deg`` set (what the Floquet analysis needs).
@@ -23,6 +24,8 @@ def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> 
         from h9.structure.assembly import linear_system as build
     elif method == "mbs":
         from h9.mbs.assembly import linear_system as build
+    elif method == "fembs":
+        from h9.fembs.assembly import linear_system as build
     else:
         raise ValueError(f"unknown method {method!r}; use one of {METHODS}")
     system = build(cfg, speed_hz)

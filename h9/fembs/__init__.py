@@ -1,0 +1,1 @@
+"""FEMBS side: Exudyn kinematic tree (rigid parts, hinges) with modally reduced FE blades (docs/fembs.md)."""

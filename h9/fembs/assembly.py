@@ -1,0 +1,237 @@
+"""FEMBS model of a configuration, linearized about the rotating reference state, as a LinearSystem.
+
+``linear_system(cfg, speed_hz)`` builds one Exudyn system:
+
+* the rigid parts as an ObjectKinematicTree: for ``cfg.kind == "blade"`` a hub driven at Omega about a
+  fixed axis; for ``"helicopter"`` the tree of :mod:`h9.mbs.helicopter` (fuselage, suspension, drive
+  train, tail rotor) without its segment blades;
+* per blade the interface joints and hinges of :mod:`h9.fembs.rotor`, and every elastic piece as a
+  flexible body (:class:`h9.fembs.body.FlexBody`, an ObjectGenericODE2 over the tree's coordinates and
+  its own modal coordinates).
+
+The reference state is the undeformed rotor turning at Omega (the MBS side's "nominal" equilibrium):
+the generalized forces there (centrifugal load on the axial coordinates, propeller moments) are
+cancelled by constant nominal forces on every blade coordinate, tree joints and modes alike; the
+prestress they stand for is the pieces' geometric stiffness KN_exact. M, D, K are Exudyn's numerical
+Jacobians of the whole system (Richardson's 2 J(e) - J(2 e) with :mod:`h9.mbs.tree`'s steps) and its
+mass matrix there; the driven hub and the tail-rotor spin are prescribed and left out. With
+``blade.tension = "midpoint"`` the constant stiffness (Omega^2 Q^T (KN_mid - KN_exact) Q, Q the first-order
+map of every blade coordinate onto each piece's FE DOFs) turns the exact tension into GYRBLAD's
+element-wise one, as on the MBS side. A blade on a fixed hub is a conservative gyroscopic system
+(the lag dampers aside): its K is taken symmetric and D skew plus the dampers, which removes the
+Jacobians' round-off (1e-13 of the largest entry). ``blade.geometric_stiffening = false`` drops all
+tension stiffness (the prestress) of the pieces: the blades then have the inertial (spin softening
+and centrifugal) terms only, as a flexible body with a constant modal stiffness.
+
+Coordinates: the free tree joints (``fus.*``, ``susp.*``, ``b{k}.p{j}.*``, ``b{k}.flap_hinge``,
+``b{k}.lag_hinge``) and per blade the modal coordinates ``b{k}.m{i}`` (the family parts of the
+cantilever modes of the outermost piece, :mod:`h9.fembs.pieces`; each of one DOF family, position NaN).
+"""
+
+from __future__ import annotations
+
+import exudyn as exu
+import numpy as np
+
+from h9.config import ConfigError, ModelConfig
+from h9.fembs.body import FlexBody, tree_path
+from h9.fembs.rotor import Placement, add_blades
+from h9.linear import Dofs, LinearSystem
+from h9.mbs.helicopter import helicopter_joints
+from h9.mbs.rotor import blade_azimuths
+from h9.mbs.tree import VELOCITY_STEP_FACTOR, Joint, Tree, _jacobian, build, mass_matrix, subtree
+
+PLACEHOLDER_MASS_KG = 1e-300
+"""Mass of the tree's massless links (interface joints, hinges: the pieces' mass is in the flexible bodies).
+Exudyn's kinematic tree takes every link's composite centre of mass as sum(m c) / sum(m): 0 / 0 = NaN in
+the mass matrix for a massless subtree. This mass changes nothing else (1e-300 of any other term)."""
+
+
+class FlexTree(Tree):
+    """A :class:`h9.mbs.tree.Tree` with flexible bodies: ``n`` counts every ODE2 coordinate (the tree's, then
+    the modal nodes')."""
+
+    @property
+    def n(self) -> int:
+        return self.mbs.systemData.ODE2Size()
+
+
+def rigid_trunk(cfg: ModelConfig, omega: float) -> tuple[list[Joint], int]:
+    """The tree without blades and the index of the hub link: a hub driven at ``omega`` (blade models) or
+    the helicopter's tree of :mod:`h9.mbs.helicopter` with its segment blades taken off (the hub link,
+    massless there, keeps no blade mass)."""
+    if cfg.kind == "blade":
+        return [Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), speed=omega, driven=True)], 0
+    if cfg.kind != "helicopter":
+        raise ConfigError(f"the FEMBS side has no model of kind {cfg.kind!r} (its blades are rigid); use --method "
+                          "fem", file=cfg.source, key="method")
+    joints = helicopter_joints(cfg, omega)
+    trunk = subtree(joints, np.array([i for i, j in enumerate(joints) if j.blade < 0]))
+    hub = next(i for i, j in enumerate(trunk) if j.label == "susp.gamma")
+    trunk[hub].mass, trunk[hub].com, trunk[hub].inertia = 0.0, np.zeros(3), np.zeros((3, 3))
+    return trunk, hub
+
+
+def _check(cfg: ModelConfig) -> None:
+    for k, b in enumerate(cfg.blades):
+        if b.structural_damping_ratio > 0:
+            raise ConfigError(f"blade {k + 1}: structural damping is not modelled on the FEMBS side; use --method fem "
+                              "or mbs", file=cfg.source, key="blade.structural_damping_ratio")
+
+
+def damper_vector(cfg: ModelConfig, joints: list[Joint]) -> np.ndarray:
+    """Viscous damping (N m s/rad) of every tree joint: the lag dampers on the lag hinges."""
+    return np.array([cfg.blades[j.blade].lag_damper_nms_rad if j.label.endswith(".lag_hinge") else 0.0
+                     for j in joints])
+
+
+def build_system(cfg: ModelConfig, omega: float) -> tuple[FlexTree, list[Placement], list[FlexBody], list[int]]:
+    """The assembled Exudyn system; the pieces' placements, bodies and object numbers."""
+    _check(cfg)
+    joints, hub = rigid_trunk(cfg, omega)
+    placements = add_blades(cfg, joints, hub, np.zeros(3))
+    for j in joints:
+        if j.mass == 0.0:
+            j.mass = PLACEHOLDER_MASS_KG
+    tree = build(joints)
+    flex = FlexTree(tree.joints, tree.system, tree.mbs, tree.node, tree.obj)
+    damper = damper_vector(cfg, joints)
+    if np.any(damper > 0):
+        flex.set_parameter("jointDControlVector", damper)
+    n_tree = len(joints)
+    bodies, objects = [], []
+    stiffening = cfg.blade.geometric_stiffening
+    for p in placements:
+        body = FlexBody(p.piece, tree_path(joints, p.base), p.frame, p.origin_m, list(p.tip_joints), n_tree, omega,
+                        stiffening)
+        nodes = [tree.node]
+        if p.piece.n_modal:
+            zeros = [0.0] * p.piece.n_modal
+            nodes.append(tree.mbs.AddNode(exu.itemInterface.NodeGenericODE2(
+                referenceCoordinates=zeros, initialCoordinates=zeros, initialCoordinates_t=zeros,
+                numberOfODE2Coordinates=p.piece.n_modal)))
+        objects.append(tree.mbs.AddObject(exu.itemInterface.ObjectGenericODE2(
+            nodeNumbers=nodes, massMatrix=np.zeros((body.n, body.n)), forceVector=np.zeros(body.n),
+            forceUserFunction=body.force, massMatrixUserFunction=body.mass)))
+        bodies.append(body)
+    tree.mbs.Assemble()
+    return flex, placements, bodies, objects
+
+
+def modal_coordinates(placements: list[Placement], n_tree: int) -> list[np.ndarray]:
+    """System indices of every piece's normal-mode coordinates (the modal nodes follow the tree's node)."""
+    out, start = [], n_tree
+    for p in placements:
+        out.append(start + np.arange(p.piece.n_modal))
+        start += p.piece.n_modal
+    return out
+
+
+def set_nominal_forces(tree: FlexTree, placements: list[Placement], objects: list[int], n_tree: int) -> float:
+    """Cancel the generalized forces of the reference state on every blade coordinate; return the largest
+    one left on a free coordinate (the trunk's, round-off for a symmetric rotor)."""
+    f = tree.residual()
+    blade = np.array([j.blade >= 0 for j in tree.joints])
+    tree.set_parameter("jointForceVector", np.where(blade, -f[:n_tree], 0.0))
+    for obj, idx in zip(objects, modal_coordinates(placements, n_tree)):
+        vec = np.zeros(n_tree + len(idx))
+        vec[n_tree:] = -f[idx]
+        tree.mbs.SetObjectParameter(obj, "forceVector", vec)
+    free = np.concatenate([[not j.driven for j in tree.joints], np.ones(tree.n - n_tree, dtype=bool)])
+    return float(np.max(np.abs(tree.residual()[free])))
+
+
+def jacobians(tree: FlexTree) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M, D, K of every coordinate at the reference state (module docstring)."""
+    q = np.zeros(tree.n)
+    v = VELOCITY_STEP_FACTOR
+    K = 2.0 * _jacobian(tree, q, 1.0, False) - _jacobian(tree, q, 2.0, False)
+    D = 2.0 * _jacobian(tree, q, v, True) - _jacobian(tree, q, 2.0 * v, True)
+    return mass_matrix(tree, q), D, K
+
+
+def first_order_map(p: Placement, joints: list[Joint], columns: np.ndarray, n: int) -> np.ndarray:
+    """Q (piece DOFs x n): the piece's FE displacements per unit system coordinate, to first order, relative
+    to the hub: rigid fields of the blade's joints inboard of it, and its own basis on ``columns``."""
+    x = p.piece.nodes
+    Q = np.zeros((6 * len(x), n))
+    Q[:, columns] = p.piece.basis
+    link = p.base
+    while link >= 0 and joints[link].blade == p.blade:
+        j = joints[link]
+        a = p.blade_frame.T @ j.axis_vector
+        for i, xi in enumerate(x):
+            if j.kind == "R":
+                arm = np.array([xi, 0.0, 0.0]) - p.blade_frame.T @ (j.position - p.centre_m)
+                Q[6 * i: 6 * i + 3, link] = np.cross(a, arm)
+                Q[6 * i + 3: 6 * i + 6, link] = a
+            else:
+                Q[6 * i: 6 * i + 3, link] = a
+        link = j.parent
+    return Q
+
+
+def tension_correction(cfg: ModelConfig, omega: float, placements: list[Placement], joints: list[Joint],
+                       n: int) -> np.ndarray:
+    """Omega^2 sum over pieces of Q^T (KN - KN_exact) Q: the blade's tension model instead of the exact one."""
+    dK = np.zeros((n, n))
+    if not cfg.blade.geometric_stiffening or omega == 0.0:
+        return dK
+    for p, modal in zip(placements, modal_coordinates(placements, len(joints))):
+        delta = p.piece.KN - p.piece.KN_exact
+        if not np.any(delta):
+            continue
+        Q = first_order_map(p, joints, np.concatenate([np.asarray(p.tip_joints, dtype=int), modal]), n)
+        dK += omega**2 * Q.T @ delta @ Q
+    return dK
+
+
+def dof_table(joints: list[Joint], placements: list[Placement]) -> Dofs:
+    """The DOF table of the free coordinates: free tree joints, then the modal coordinates."""
+    free = [j for j in joints if not j.driven]
+    labels = [j.label for j in free]
+    families = [j.family for j in free]
+    blade = [j.blade for j in free]
+    blade_dof = [j.blade_dof for j in free]
+    position = [j.radius_m if j.blade >= 0 else np.nan for j in free]
+    next_dof = {k: sum(1 for j in joints if j.blade == k) for k in {p.blade for p in placements}}
+    modes = dict.fromkeys(next_dof, 0)
+    for p in placements:
+        for i in range(p.piece.n_modal):
+            modes[p.blade] += 1
+            labels.append(f"b{p.blade + 1}.m{modes[p.blade]}")
+            families.append(p.piece.families[i])
+            blade.append(p.blade)
+            blade_dof.append(next_dof[p.blade])
+            next_dof[p.blade] += 1
+            position.append(np.nan)
+    return Dofs(tuple(labels), tuple(families), np.array(blade), np.array(blade_dof), np.array(position))
+
+
+def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
+    """Frozen FEMBS linear system of ``cfg`` at main-rotor speed ``speed_hz`` (Hz)."""
+    omega = 2.0 * np.pi * speed_hz
+    tree, placements, bodies, objects = build_system(cfg, omega)
+    joints = tree.joints
+    n_tree = len(joints)
+    residual = set_nominal_forces(tree, placements, objects, n_tree)
+    M, D, K = jacobians(tree)
+    K = K + tension_correction(cfg, omega, placements, joints, tree.n)
+    free = np.concatenate([[not j.driven for j in joints], np.ones(tree.n - n_tree, dtype=bool)])
+    sel = np.ix_(free, free)
+    M, D, K = M[sel], D[sel], K[sel]
+    if cfg.kind == "blade":  # conservative gyroscopic: round-off of the Jacobians off (docs/fembs.md)
+        damper = np.diag(np.concatenate([damper_vector(cfg, joints), np.zeros(tree.n - n_tree)])[free])
+        D = 0.5 * (D - D.T) + damper
+        K = 0.5 * (K + K.T)
+    meta = {"model": cfg.name, "method": "fembs", "equilibrium": "nominal", "tension": cfg.blade.tension,
+            "n_elements": cfg.blade.n_elements, "n_modes": cfg.blade.n_modes,
+            "n_modal": int(placements[-1].piece.n_modal),
+            "geometric_stiffening": cfg.blade.geometric_stiffening, "identical_blades": cfg.identical_blades,
+            "equilibrium_residual": residual}
+    rotation = next((j for j in joints if j.label == "fus.rx"), None)
+    if rotation is not None:  # as on the MBS side: fus.x|y|z move the total CG, fus.rx|ry|rz turn about the axes
+        meta["rigid_body_point_m"] = rotation.position
+        meta["rigid_body_axes"] = rotation.frame
+    return LinearSystem(M=0.5 * (M + M.T), D=D, K=K, dofs=dof_table(joints, placements), omega_rad_s=omega,
+                        blade_azimuths_rad=blade_azimuths(cfg), meta=meta)

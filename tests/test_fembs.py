@@ -1,0 +1,133 @@
+"""FEMBS side: Exudyn tree with modally reduced FE blades, against the FEM side and analytic solutions."""
+
+import math
+
+import numpy as np
+import pytest
+
+from h9 import config
+from h9.build import linear_system
+from h9.fembs.pieces import blade_pieces
+from h9.modes import solve
+from h9.reference.paper import TABLES
+
+ALL = 10_000
+"""blade.n_modes that keeps every normal mode of the outermost piece."""
+MODES = 40
+"""blade.n_modes chosen by results/fembs/convergence.md (the config default is to follow)."""
+
+
+def frequencies(cfg, speed_hz, method):
+    return solve(linear_system(cfg, speed_hz, method)).frequency_hz
+
+
+def moving(f):
+    return f[f > 1e-6]
+
+
+@pytest.mark.parametrize("model, pitch", [("blade_clamped", 30.0), ("blade_articulated", 30.0)])
+def test_particles_carry_the_fe_consistent_mass(model, pitch):
+    for piece in blade_pieces(config.load(model).blade, pitch, 40):
+        P = piece.particles
+        M = np.einsum("p,pik,pil->kl", P.mass, P.linear, P.linear)
+        exact = piece.reduced(piece.M)
+        assert np.max(np.abs(M - exact)) < 1e-12 * np.max(np.abs(exact))
+
+
+def test_modal_coordinates_are_family_parts_of_the_modes():
+    """Every modal coordinate has one DOF family, and their span holds the kept cantilever modes."""
+    piece = blade_pieces(config.load("blade_articulated").blade, 30.0, 20)[-1]
+    K, M = piece.reduced(piece.K0), piece.reduced(piece.M)
+    w2 = np.sort(np.linalg.eigvals(np.linalg.solve(M, K)).real)
+    f = np.sqrt(w2) / (2 * np.pi)
+    assert f[:20] == pytest.approx(piece.frequencies_hz, rel=1e-8)  # Ritz values: the modes themselves
+    assert len(piece.families) > 20 and set(piece.families) <= set("SLFT")
+
+
+@pytest.mark.parametrize("model, speed, over, rtol", [
+    ("blade_clamped", 6.0, {"rotor.pitch_deg": 30.0}, 1e-8),
+    ("blade_articulated", 0.0, {"rotor.pitch_deg": 30.0, "rotor.delta3_deg": -30.0}, 1e-8),
+    ("blade_articulated", 6.0, {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": -30.0}, 1e-8),
+    # pitched and hinged: the reference state's propeller moment Omega^2 J_yz acts on the FE's additive
+    # hinge + section rotations, and on the tree's composed ones here (docs/fembs.md): 1.5e-5 measured
+    ("blade_articulated", 6.0, {"rotor.pitch_deg": 30.0, "rotor.delta3_deg": -30.0}, 3e-5),
+])
+def test_full_modal_basis_is_the_fem_blade(model, speed, over, rtol):
+    """With every mode kept the FEMBS blade spans the FE blade's DOFs: the same eigenvalues (midpoint tension)."""
+    cfg = config.load(model, {**over, "blade.n_modes": ALL, "blade.n_elements": 16})
+    fem, fembs = moving(frequencies(cfg, speed, "fem")), moving(frequencies(cfg, speed, "fembs"))
+    assert len(fembs) == len(fem)
+    assert fembs[:40] == pytest.approx(fem[:40], rel=rtol)
+
+
+def test_stiff_hinged_blade_is_the_rotating_rigid_pendulum():
+    """A nearly rigid articulated blade (E, G x 1e6): lag and flap at the rigid-body frequencies, with and
+    without geometric stiffening (a rigid hinge motion is stiffened by inertia alone).
+
+    Rigid body outboard of a hinge at e (mass m, centre c from the hinge, inertia J about its centre,
+    blade axes x radial, z rotor axis), spinning at Omega: lag nu^2 = Omega^2 m e c / (J_zz + m c^2), flap
+    nu^2 = Omega^2 (J_zz - J_xx + m c^2 + m e c) / (J_yy + m c^2)."""
+    cfg = config.load("blade_articulated", {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": 0.0, "blade.tension": "exact",
+                                            "blade.youngs_modulus_pa": 71.73e15, "blade.shear_modulus_pa": 26.9e15})
+    b, omega = cfg.blade, 2 * math.pi * 6.0
+
+    def rigid(e):
+        length = b.length_m - e
+        m, c = b.mass_per_length_kg_m * length, length / 2
+        rho = b.density_kg_m3
+        J = np.array([rho * (b.inertia_flap_m4 + b.inertia_lag_m4), rho * b.inertia_flap_m4,
+                      rho * b.inertia_lag_m4]) * length + np.array([0.0, 1.0, 1.0]) * m * length**2 / 12
+        return m, c, J
+
+    m, c, J = rigid(b.lag_hinge_m)
+    lag = omega * math.sqrt(m * b.lag_hinge_m * c / (J[2] + m * c**2)) / (2 * math.pi)
+    m, c, J = rigid(b.flap_hinge_m)
+    flap = omega * math.sqrt((J[2] - J[0] + m * c**2 + m * b.flap_hinge_m * c) / (J[1] + m * c**2)) / (2 * math.pi)
+    for stiffening in (True, False):
+        md = solve(linear_system(cfg.replace(**{"blade.geometric_stiffening": stiffening}), 6.0, "fembs"))
+        assert md.labels[:2] == ("1.L", "1.F")
+        assert md.frequency_hz[:2] == pytest.approx([lag, flap], rel=1e-6)
+
+
+@pytest.mark.parametrize("table", [3, 4, 5])
+def test_forty_modes_match_fem_to_half_a_permille_up_to_100_hz(table):
+    """The paper's blades with MODES modes: FEMBS = FEM within 0.05 % up to 100 Hz, with the same labels."""
+    model, speed, over, _ = TABLES[table]
+    cfg = config.load(model, {**over, "blade.n_modes": MODES})
+    fem, fembs = solve(linear_system(cfg, speed, "fem")), solve(linear_system(cfg, speed, "fembs"))
+    n = int(np.sum(fem.frequency_hz <= 100.0))
+    assert fembs.labels[:n] == fem.labels[:n]
+    assert fembs.frequency_hz[:n] == pytest.approx(fem.frequency_hz[:n], rel=5e-4, abs=1e-9)
+
+
+def test_without_geometric_stiffening_the_rotating_clamped_blade_softens():
+    """No centrifugal stiffening on the modes: at 6 Hz the first flap mode falls back to its non-rotating
+    0.64 Hz (within 1 %: flap has no spin softening but the sections' small spin terms; FEM with stiffening:
+    6.20 Hz) and the first lag mode diverges (spin softening Omega^2 above its non-rotating (2 pi 2.56 Hz)^2):
+    a real eigenvalue, frequency 0."""
+    cfg = config.load("blade_clamped", {"blade.geometric_stiffening": False})
+    md = solve(linear_system(cfg, 6.0, "fembs"))
+
+    def first_flap(modes):
+        return [f for f, lab in zip(modes.frequency_hz, modes.labels) if lab == "1.F"][0]
+
+    rest, stiffened = (solve(linear_system(cfg, n, "fem")) for n in (0.0, 6.0))
+    assert first_flap(md) == pytest.approx(first_flap(rest), rel=0.01)
+    assert first_flap(stiffened) > 9 * first_flap(md)
+    assert np.any((md.eigenvalues.imag == 0) & (md.eigenvalues.real > 1.0))
+
+
+def test_turned_blade_gives_the_same_eigenvalues():
+    cfg = config.load("blade_articulated")
+    f0 = frequencies(cfg, 6.0, "fembs")
+    f36 = frequencies(cfg.replace(**{"rotor.azimuth_deg": 36.0}), 6.0, "fembs")
+    assert f36[:30] == pytest.approx(f0[:30], rel=1e-8, abs=1e-8)
+
+
+def test_reference_state_is_an_equilibrium_and_dofs_are_labelled():
+    s = linear_system(config.load("blade_articulated"), 6.0, "fembs")
+    assert s.meta["method"] == "fembs" and s.meta["equilibrium_residual"] < 1e-6
+    assert s.dof_labels[:7] == ("b1.p1.u", "b1.p1.v", "b1.p1.w", "b1.p1.rx", "b1.p1.ry", "b1.p1.rz", "b1.flap_hinge")
+    modal = [i for i, lab in enumerate(s.dof_labels) if ".m" in lab]
+    assert set(np.asarray(s.dof_family)[modal]) == {"S", "L", "F", "T"}
+    assert np.all(np.isnan(s.dof_position_m[modal]))
