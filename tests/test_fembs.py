@@ -44,10 +44,10 @@ def test_modal_coordinates_are_family_parts_of_the_modes():
     assert len(piece.families) > 20 and set(piece.families) <= set("SLFT")
 
 
-@pytest.mark.parametrize("model, speed, over, rtol", [
-    ("blade_clamped", 6.0, {"rotor.pitch_deg": 30.0}, 1e-8),
-    ("blade_articulated", 0.0, {"rotor.pitch_deg": 30.0, "rotor.delta3_deg": -30.0}, 1e-8),
-    ("blade_articulated", 6.0, {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": -30.0}, 1e-8),
+@pytest.mark.parametrize("model, speed, over, rtol", [  # 1e-7: the suite's round-off floor of low modes
+    ("blade_clamped", 6.0, {"rotor.pitch_deg": 30.0}, 1e-7),
+    ("blade_articulated", 0.0, {"rotor.pitch_deg": 30.0, "rotor.delta3_deg": -30.0}, 1e-7),
+    ("blade_articulated", 6.0, {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": -30.0}, 1e-7),
     # pitched and hinged: the reference state's propeller moment Omega^2 J_yz acts on the FE's additive
     # hinge + section rotations, and on the tree's composed ones here (docs/fembs.md): 1.5e-5 measured
     ("blade_articulated", 6.0, {"rotor.pitch_deg": 30.0, "rotor.delta3_deg": -30.0}, 3e-5),
@@ -61,15 +61,17 @@ def test_full_modal_basis_is_the_fem_blade(model, speed, over, rtol):
 
 
 def test_stiff_hinged_blade_is_the_rotating_rigid_pendulum():
-    """A nearly rigid articulated blade (E, G x 1e6): lag and flap at the rigid-body frequencies, with and
-    without geometric stiffening (a rigid hinge motion is stiffened by inertia alone).
+    """An articulated blade made stiff (E, G x 1e3 and x 1e4, no stiffened root), extrapolated in 1/E to the
+    rigid blade: lag and flap at the rigid-body frequencies, with and without geometric stiffening (a rigid
+    hinge motion is stiffened by inertia alone). Stiffer blades are not used: round-off of the interface
+    joints' stiffness (E A / h) then swamps the 1.9 Hz lag mode (E x 1e6: 2e-6).
 
     Rigid body outboard of a hinge at e (mass m, centre c from the hinge, inertia J about its centre,
     blade axes x radial, z rotor axis), spinning at Omega: lag nu^2 = Omega^2 m e c / (J_zz + m c^2), flap
     nu^2 = Omega^2 (J_zz - J_xx + m c^2 + m e c) / (J_yy + m c^2)."""
-    cfg = config.load("blade_articulated", {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": 0.0, "blade.tension": "exact",
-                                            "blade.youngs_modulus_pa": 71.73e15, "blade.shear_modulus_pa": 26.9e15})
-    b, omega = cfg.blade, 2 * math.pi * 6.0
+    base = config.load("blade_articulated", {"rotor.pitch_deg": 0.0, "rotor.delta3_deg": 0.0, "blade.tension": "exact",
+                                             "blade.root_stiffness_factor": 1.0})
+    b, omega = base.blade, 2 * math.pi * 6.0
 
     def rigid(e):
         length = b.length_m - e
@@ -84,9 +86,15 @@ def test_stiff_hinged_blade_is_the_rotating_rigid_pendulum():
     m, c, J = rigid(b.flap_hinge_m)
     flap = omega * math.sqrt((J[2] - J[0] + m * c**2 + m * b.flap_hinge_m * c) / (J[1] + m * c**2)) / (2 * math.pi)
     for stiffening in (True, False):
-        md = solve(linear_system(cfg.replace(**{"blade.geometric_stiffening": stiffening}), 6.0, "fembs"))
-        assert md.labels[:2] == ("1.L", "1.F")
-        assert md.frequency_hz[:2] == pytest.approx([lag, flap], rel=1e-6)
+        f = {}
+        for factor in (1e3, 1e4):
+            cfg = base.replace(**{"blade.geometric_stiffening": stiffening, "blade.youngs_modulus_pa":
+                                  factor * b.youngs_modulus_pa, "blade.shear_modulus_pa": factor * b.shear_modulus_pa})
+            md = solve(linear_system(cfg, 6.0, "fembs"))
+            assert md.labels[:2] == ("1.L", "1.F")
+            f[factor] = md.frequency_hz[:2]
+        assert f[1e4] == pytest.approx([lag, flap], rel=1e-5)  # the elastic correction, 3e-6
+        assert (10 * f[1e4] - f[1e3]) / 9 == pytest.approx([lag, flap], rel=2e-7)
 
 
 @pytest.mark.parametrize("table", [3, 4, 5])

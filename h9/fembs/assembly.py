@@ -26,6 +26,12 @@ and centrifugal) terms only, as a flexible body with a constant modal stiffness.
 Coordinates: the free tree joints (``fus.*``, ``susp.*``, ``b{k}.p{j}.*``, ``b{k}.flap_hinge``,
 ``b{k}.lag_hinge``) and per blade the modal coordinates ``b{k}.m{i}`` (the family parts of the
 cantilever modes of the outermost piece, :mod:`h9.fembs.pieces`; each of one DOF family, position NaN).
+The system is exported with hub-relative modal coordinates (:func:`hub_relative`): each carries the
+modal content of its piece's whole displacement relative to the hub (its own modes and the rigid
+motion of the blade's joints inboard), as the FE's nodal DOFs do. In the frame-relative ones Exudyn
+integrates, a nearly complete set of clamped modes reproduces the joints' rigid field to a small
+residual mass near the interface: M had a condition number of 3.5e9 on the articulated blade at 40
+modes (FEM 1e4), enough for the eigen-solution's zero-mode cluster to mix at 0 Hz; hub-relative 1e5.
 """
 
 from __future__ import annotations
@@ -171,6 +177,22 @@ def first_order_map(p: Placement, joints: list[Joint], columns: np.ndarray, n: i
     return Q
 
 
+def hub_relative(placements: list[Placement], joints: list[Joint], n: int) -> np.ndarray:
+    """T (n x n) with y = T y': the modal coordinates y' of a piece are the modal content of its whole
+    displacement relative to the hub, eta' = eta + G^-1 Phi^T M Q_o y (Q_o: the field of every other
+    coordinate of the blade, G = Phi^T M Phi); the tree coordinates are kept."""
+    T = np.eye(n)
+    for p, modal in zip(placements, modal_coordinates(placements, len(joints))):
+        if not len(modal):
+            continue
+        Q = first_order_map(p, joints, np.concatenate([np.asarray(p.tip_joints, dtype=int), modal]), n)
+        phi = Q[:, modal].copy()
+        Q[:, modal] = 0.0
+        M = p.piece.M
+        T[modal] -= np.linalg.solve(phi.T @ M @ phi, phi.T @ M @ Q)
+    return T
+
+
 def tension_correction(cfg: ModelConfig, omega: float, placements: list[Placement], joints: list[Joint],
                        n: int) -> np.ndarray:
     """Omega^2 sum over pieces of Q^T (KN - KN_exact) Q: the blade's tension model instead of the exact one."""
@@ -218,8 +240,9 @@ def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     M, D, K = jacobians(tree)
     K = K + tension_correction(cfg, omega, placements, joints, tree.n)
     free = np.concatenate([[not j.driven for j in joints], np.ones(tree.n - n_tree, dtype=bool)])
+    T = hub_relative(placements, joints, tree.n)[np.ix_(free, free)]
     sel = np.ix_(free, free)
-    M, D, K = M[sel], D[sel], K[sel]
+    M, D, K = (T.T @ A[sel] @ T for A in (M, D, K))
     if cfg.kind == "blade":  # conservative gyroscopic: round-off of the Jacobians off (docs/fembs.md)
         damper = np.diag(np.concatenate([damper_vector(cfg, joints), np.zeros(tree.n - n_tree)])[free])
         D = 0.5 * (D - D.T) + damper

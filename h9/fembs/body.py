@@ -113,9 +113,11 @@ class FlexBody:
         self.m = P.mass
         self.x = P.position
         self.lin = P.linear
+        self.lin_flat = P.linear.reshape(-1, P.linear.shape[2])
         self.pair = P.pair
         self.d = P.offset
         self.theta = P.rotation
+        self.theta_flat = P.rotation.reshape(-1, P.rotation.shape[2])
         self.total_mass = float(np.sum(P.mass))
 
     # ---- kinematics of the frame ----------------------------------------------------------------
@@ -151,21 +153,40 @@ class FlexBody:
     # ---- particles -------------------------------------------------------------------------------
 
     def particles(self, z: np.ndarray, zd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Positions r, dr/dz, velocities r' (relative to the frame) and the bias r''_b of every particle."""
-        r = self.x + self.lin @ z
-        R = self.lin.copy()
+        """Positions r, velocities r' (relative to the frame), the bias r''_b of every particle and the pair
+        points' section rotations theta."""
+        r = self.x + (self.lin_flat @ z).reshape(-1, 3)
+        rd = (self.lin_flat @ zd).reshape(-1, 3)
         rb = np.zeros_like(r)
+        th = (self.theta_flat @ z).reshape(-1, 3)
         if len(self.pair):
-            th = self.theta @ z
-            thd = self.theta @ zd
+            thd = (self.theta_flat @ zd).reshape(-1, 3)
             d = self.d
-            td = np.sum(th * d, axis=1)
+            td, tdd, ttd = np.sum(th * d, axis=1), np.sum(thd * d, axis=1), np.sum(th * thd, axis=1)
             r[self.pair] += 0.5 * (th * td[:, None] - d * np.sum(th * th, axis=1)[:, None])
-            dq = (np.einsum("pi,pj->pij", th, d) + td[:, None, None] * np.eye(3)
+            rd[self.pair] += 0.5 * (th * tdd[:, None] + thd * td[:, None]) - d * ttd[:, None]
+            rb[self.pair] = thd * tdd[:, None] - d * np.sum(thd * thd, axis=1)[:, None]
+        return r, rd, rb, th
+
+    def transposed_map(self, th: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """(dr/dz)^T f for per-particle vectors f (P x 3): the generalized force of the forces f."""
+        out = self.lin_flat.T @ f.ravel()
+        if len(self.pair):
+            d, fp = self.d, f[self.pair]
+            u = 0.5 * (d * np.sum(th * fp, axis=1)[:, None] + fp * np.sum(th * d, axis=1)[:, None]) \
+                - th * np.sum(d * fp, axis=1)[:, None]
+            out += self.theta_flat.T @ u.ravel()
+        return out
+
+    def jacobian_map(self, th: np.ndarray) -> np.ndarray:
+        """dr/dz of every particle (P x 3 x n)."""
+        R = self.lin.copy()
+        if len(self.pair):
+            d = self.d
+            dq = (np.einsum("pi,pj->pij", th, d) + np.sum(th * d, axis=1)[:, None, None] * np.eye(3)
                   - 2.0 * np.einsum("pi,pj->pij", d, th))
             R[self.pair] += 0.5 * dq @ self.theta
-            rb[self.pair] = thd * np.sum(thd * d, axis=1)[:, None] - d * np.sum(thd * thd, axis=1)[:, None]
-        return r, R, R @ zd, rb
+        return R
 
     # ---- Exudyn user functions -------------------------------------------------------------------
 
@@ -174,11 +195,11 @@ class FlexBody:
         y, yd = np.asarray(y), np.asarray(yd)
         J, (v, w), (bv, bw) = self._split(*self.frame_kinematics(y, yd))
         z, zd = y[self.z_index], yd[self.z_index]
-        r, R, rd, rb = self.particles(z, zd)
+        r, rd, rb, th = self.particles(z, zd)
         a = (bv + np.cross(w, v)) + _cross(bw[None, :], r) + _cross(w[None, :], _cross(w[None, :], r) + 2.0 * rd) + rb
         ma = self.m[:, None] * a
         Qr = np.concatenate([ma.sum(axis=0), _cross(r, ma).sum(axis=0)])
-        Qz = np.einsum("pik,pi->k", R, ma)
+        Qz = self.transposed_map(th, ma)
         out = np.zeros(self.n)
         out[self.path_index] -= J.T @ Qr
         out[self.z_index] -= Qz + self.stiffness @ z
@@ -189,7 +210,8 @@ class FlexBody:
         y, yd = np.asarray(y), np.asarray(yd)
         J = self.frame_kinematics(y, yd)[0]
         z = y[self.z_index]
-        r, R, _, _ = self.particles(z, np.zeros_like(z))
+        r, _, _, th = self.particles(z, np.zeros_like(z))
+        R = self.jacobian_map(th)
         m = self.m
         S = m @ r
         Irr = np.eye(3) * np.sum(m * np.sum(r * r, axis=1)) - np.einsum("p,pi,pj->ij", m, r, r)
