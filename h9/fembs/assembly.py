@@ -5,16 +5,16 @@
 * the rigid parts as an ObjectKinematicTree: for ``cfg.kind == "blade"`` a hub driven at Omega about a
   fixed axis; for ``"helicopter"`` the tree of :mod:`h9.mbs.helicopter` (fuselage, suspension, drive
   train, tail rotor) without its segment blades;
-* per blade the interface joints and hinges of :mod:`h9.fembs.rotor`, and every elastic piece as a
-  flexible body (:class:`h9.fembs.body.FlexBody`, an ObjectGenericODE2 over the tree's coordinates and
-  its own modal coordinates).
+* per blade the interface joints and hinges of :mod:`h9.fembs.rotor`, and its elastic pieces as
+  flexible bodies (:class:`h9.fembs.body.FlexBody`), together one ObjectGenericODE2 over the tree's
+  coordinates and the pieces' modal coordinates (:class:`h9.fembs.body.BladeObject`).
 
 The reference state is the undeformed rotor turning at Omega (the MBS side's "nominal" equilibrium):
 the generalized forces there (centrifugal load on the axial coordinates, propeller moments) are
 cancelled by constant nominal forces on every blade coordinate, tree joints and modes alike; the
 prestress they stand for is the pieces' geometric stiffness KN_exact. M, D, K are Exudyn's numerical
-Jacobians of the whole system (Richardson's 2 J(e) - J(2 e) with :mod:`h9.mbs.tree`'s steps) and its
-mass matrix there; the driven hub and the tail-rotor spin are prescribed and left out. With
+Jacobians (Richardson's 2 J(e) - J(2 e) with :mod:`h9.mbs.tree`'s steps, branch by branch:
+:func:`jacobians`) and its mass matrix there; the driven hub and the tail-rotor spin are prescribed and left out. With
 ``blade.tension = "midpoint"`` the constant stiffness (Omega^2 Q^T (KN_mid - KN_exact) Q, Q the first-order
 map of every blade coordinate onto each piece's FE DOFs) turns the exact tension into GYRBLAD's
 element-wise one, as on the MBS side. A blade on a fixed hub is a conservative gyroscopic system
@@ -36,11 +36,14 @@ modes (FEM 1e4), enough for the eigen-solution's zero-mode cluster to mix at 0 H
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import replace
+
 import exudyn as exu
 import numpy as np
 
 from h9.config import ConfigError, ModelConfig
-from h9.fembs.body import FlexBody, tree_path
+from h9.fembs.body import BladeObject, FlexBody, Path, tree_path
 from h9.fembs.rotor import Placement, add_blades
 from h9.linear import Dofs, LinearSystem
 from h9.mbs.helicopter import helicopter_joints
@@ -91,11 +94,15 @@ def damper_vector(cfg: ModelConfig, joints: list[Joint]) -> np.ndarray:
                      for j in joints])
 
 
-def build_system(cfg: ModelConfig, omega: float) -> tuple[FlexTree, list[Placement], list[FlexBody], list[int]]:
-    """The assembled Exudyn system; the pieces' placements, bodies and object numbers."""
+def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = None,
+                 trunk: tuple[list[Joint], int] | None = None
+                 ) -> tuple[FlexTree, list[Placement], list[FlexBody], list[int]]:
+    """The assembled Exudyn system with every blade (or ``blades``) on the trunk (:func:`rigid_trunk`, or
+    copies of ``trunk``'s joints); the pieces' placements and bodies, and every blade's object number."""
     _check(cfg)
-    joints, hub = rigid_trunk(cfg, omega)
-    placements = add_blades(cfg, joints, hub, np.zeros(3))
+    trunk_joints, hub = rigid_trunk(cfg, omega) if trunk is None else trunk
+    joints = [replace(j) for j in trunk_joints]
+    placements = add_blades(cfg, joints, hub, np.zeros(3), blades)
     for j in joints:
         if j.mass == 0.0:
             j.mass = PLACEHOLDER_MASS_KG
@@ -107,19 +114,25 @@ def build_system(cfg: ModelConfig, omega: float) -> tuple[FlexTree, list[Placeme
     n_tree = len(joints)
     bodies, objects = [], []
     stiffening = cfg.blade.geometric_stiffening
-    for p in placements:
-        body = FlexBody(p.piece, tree_path(joints, p.base), p.frame, p.origin_m, list(p.tip_joints), n_tree, omega,
-                        stiffening)
-        nodes = [tree.node]
-        if p.piece.n_modal:
-            zeros = [0.0] * p.piece.n_modal
-            nodes.append(tree.mbs.AddNode(exu.itemInterface.NodeGenericODE2(
-                referenceCoordinates=zeros, initialCoordinates=zeros, initialCoordinates_t=zeros,
-                numberOfODE2Coordinates=p.piece.n_modal)))
+    for k in dict.fromkeys(p.blade for p in placements):
+        pieces = [p for p in placements if p.blade == k]
+        path = Path(tree_path(joints, pieces[-1].base))
+        depth = {int(c): i + 1 for i, c in enumerate(path.index)}
+        nodes, blade_bodies, n_obj = [tree.node], [], n_tree
+        for p in pieces:
+            z_index = np.concatenate([np.asarray(p.tip_joints, dtype=int), n_obj + np.arange(p.piece.n_modal)])
+            blade_bodies.append(FlexBody(p.piece, depth[p.base], p.frame, p.origin_m, z_index, omega, stiffening))
+            if p.piece.n_modal:
+                zeros = [0.0] * p.piece.n_modal
+                nodes.append(tree.mbs.AddNode(exu.itemInterface.NodeGenericODE2(
+                    referenceCoordinates=zeros, initialCoordinates=zeros, initialCoordinates_t=zeros,
+                    numberOfODE2Coordinates=p.piece.n_modal)))
+                n_obj += p.piece.n_modal
+        obj = BladeObject(path, blade_bodies, n_obj)
         objects.append(tree.mbs.AddObject(exu.itemInterface.ObjectGenericODE2(
-            nodeNumbers=nodes, massMatrix=np.zeros((body.n, body.n)), forceVector=np.zeros(body.n),
-            forceUserFunction=body.force, massMatrixUserFunction=body.mass)))
-        bodies.append(body)
+            nodeNumbers=nodes, massMatrix=np.zeros((n_obj, n_obj)), forceVector=np.zeros(n_obj),
+            forceUserFunction=obj.force, massMatrixUserFunction=obj.mass)))
+        bodies += blade_bodies
     tree.mbs.Assemble()
     return flex, placements, bodies, objects
 
@@ -139,42 +152,80 @@ def set_nominal_forces(tree: FlexTree, placements: list[Placement], objects: lis
     f = tree.residual()
     blade = np.array([j.blade >= 0 for j in tree.joints])
     tree.set_parameter("jointForceVector", np.where(blade, -f[:n_tree], 0.0))
-    for obj, idx in zip(objects, modal_coordinates(placements, n_tree)):
-        vec = np.zeros(n_tree + len(idx))
-        vec[n_tree:] = -f[idx]
-        tree.mbs.SetObjectParameter(obj, "forceVector", vec)
+    modal = modal_coordinates(placements, n_tree)
+    for obj, k in zip(objects, dict.fromkeys(p.blade for p in placements)):
+        idx = np.concatenate([m for p, m in zip(placements, modal) if p.blade == k]).astype(int)
+        tree.mbs.SetObjectParameter(obj, "forceVector", np.concatenate([np.zeros(n_tree), -f[idx]]))
     free = np.concatenate([[not j.driven for j in tree.joints], np.ones(tree.n - n_tree, dtype=bool)])
     return float(np.max(np.abs(tree.residual()[free])))
 
 
-def jacobians(tree: FlexTree) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, D, K of every coordinate at the reference state (module docstring)."""
+def coordinate_labels(tree: FlexTree, placements: list[Placement]) -> list[str]:
+    """A name for every coordinate of the system: the joints' labels, then ``b{k}.p{j}:{i}`` per modal node."""
+    labels = [j.label for j in tree.joints]
+    for p in placements:
+        labels += [f"b{p.blade + 1}.p{p.index + 1}:{i}" for i in range(p.piece.n_modal)]
+    return labels
+
+
+def richardson(tree: FlexTree) -> tuple[np.ndarray, np.ndarray]:
+    """D, K of every coordinate of ``tree`` at the reference state: 2 J(e) - J(2 e) of Exudyn's differences."""
     q = np.zeros(tree.n)
     v = VELOCITY_STEP_FACTOR
     K = 2.0 * _jacobian(tree, q, 1.0, False) - _jacobian(tree, q, 2.0, False)
     D = 2.0 * _jacobian(tree, q, v, True) - _jacobian(tree, q, 2.0 * v, True)
-    return mass_matrix(tree, q), D, K
+    return D, K
 
 
-def first_order_map(p: Placement, joints: list[Joint], columns: np.ndarray, n: int) -> np.ndarray:
-    """Q (piece DOFs x n): the piece's FE displacements per unit system coordinate, to first order, relative
-    to the hub: rigid fields of the blade's joints inboard of it, and its own basis on ``columns``."""
-    x = p.piece.nodes
-    Q = np.zeros((6 * len(x), n))
-    Q[:, columns] = p.piece.basis
+def jacobians(cfg: ModelConfig, omega: float, tree: FlexTree, placements: list[Placement],
+              trunk: tuple[list[Joint], int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M, D, K of every coordinate of ``tree`` (all blades) at the reference state.
+
+    D and K branch by branch, as :func:`h9.mbs.tree.linearize` does: a blade's generalized forces depend on
+    the trunk's and its own coordinates only, so J = (1 - n_blades) J(trunk) + sum_k J(trunk + blade k). Each
+    blade object then sees the trunk's and its own coordinates instead of all (Exudyn differentiates an
+    object by every coordinate of its nodes): for the H9 half the cost."""
+    M = mass_matrix(tree, np.zeros(tree.n))
+    n_blades = len({p.blade for p in placements})
+    if n_blades < 2:
+        return (M, *richardson(tree))
+    index = {label: i for i, label in enumerate(coordinate_labels(tree, placements))}
+    D, K = np.zeros_like(M), np.zeros_like(M)
+    for blades, weight in [((), 1.0 - n_blades)] + [((k,), 1.0) for k in range(n_blades)]:
+        sub, sub_placements, _, _ = build_system(cfg, omega, blades, trunk)
+        idx = np.array([index[label] for label in coordinate_labels(sub, sub_placements)])
+        Ds, Ks = richardson(sub)
+        D[np.ix_(idx, idx)] += weight * Ds
+        K[np.ix_(idx, idx)] += weight * Ks
+    return M, D, K
+
+
+def blade_coordinates(p: Placement, joints: list[Joint], modal: np.ndarray) -> np.ndarray:
+    """System indices that move piece ``p`` relative to the hub: the blade's joints inboard of it, its own
+    interface joints and its modal coordinates ``modal``."""
+    inboard = []
     link = p.base
     while link >= 0 and joints[link].blade == p.blade:
+        inboard.append(link)
+        link = joints[link].parent
+    return np.concatenate([inboard[::-1], np.asarray(p.tip_joints, dtype=int), modal]).astype(int)
+
+
+def first_order_map(p: Placement, joints: list[Joint], columns: np.ndarray) -> np.ndarray:
+    """Q (piece DOFs x ``columns``, :func:`blade_coordinates`): the piece's FE displacements per unit
+    coordinate relative to the hub, to first order: the rigid fields of the inboard joints, then its basis."""
+    nodes = np.column_stack([p.piece.nodes, np.zeros((len(p.piece.nodes), 2))])
+    n_rigid = len(columns) - p.piece.n
+    Q = np.zeros((len(nodes), 6, n_rigid))
+    for c, link in enumerate(columns[:n_rigid]):
         j = joints[link]
         a = p.blade_frame.T @ j.axis_vector
-        for i, xi in enumerate(x):
-            if j.kind == "R":
-                arm = np.array([xi, 0.0, 0.0]) - p.blade_frame.T @ (j.position - p.centre_m)
-                Q[6 * i: 6 * i + 3, link] = np.cross(a, arm)
-                Q[6 * i + 3: 6 * i + 6, link] = a
-            else:
-                Q[6 * i: 6 * i + 3, link] = a
-        link = j.parent
-    return Q
+        if j.kind == "R":
+            Q[:, :3, c] = np.cross(a, nodes - p.blade_frame.T @ (j.position - p.centre_m))
+            Q[:, 3:, c] = a
+        else:
+            Q[:, :3, c] = a
+    return np.hstack([Q.reshape(6 * len(nodes), n_rigid), p.piece.basis])
 
 
 def hub_relative(placements: list[Placement], joints: list[Joint], n: int) -> np.ndarray:
@@ -185,11 +236,11 @@ def hub_relative(placements: list[Placement], joints: list[Joint], n: int) -> np
     for p, modal in zip(placements, modal_coordinates(placements, len(joints))):
         if not len(modal):
             continue
-        Q = first_order_map(p, joints, np.concatenate([np.asarray(p.tip_joints, dtype=int), modal]), n)
-        phi = Q[:, modal].copy()
-        Q[:, modal] = 0.0
-        M = p.piece.M
-        T[modal] -= np.linalg.solve(phi.T @ M @ phi, phi.T @ M @ Q)
+        columns = blade_coordinates(p, joints, modal)
+        Q = first_order_map(p, joints, columns)
+        others = len(columns) - len(modal)
+        phi, M = Q[:, others:], p.piece.M
+        T[np.ix_(modal, columns[:others])] -= np.linalg.solve(phi.T @ M @ phi, phi.T @ M @ Q[:, :others])
     return T
 
 
@@ -203,8 +254,9 @@ def tension_correction(cfg: ModelConfig, omega: float, placements: list[Placemen
         delta = p.piece.KN - p.piece.KN_exact
         if not np.any(delta):
             continue
-        Q = first_order_map(p, joints, np.concatenate([np.asarray(p.tip_joints, dtype=int), modal]), n)
-        dK += omega**2 * Q.T @ delta @ Q
+        columns = blade_coordinates(p, joints, modal)
+        Q = first_order_map(p, joints, columns)
+        dK[np.ix_(columns, columns)] += omega**2 * Q.T @ delta @ Q
     return dK
 
 
@@ -233,11 +285,12 @@ def dof_table(joints: list[Joint], placements: list[Placement]) -> Dofs:
 def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     """Frozen FEMBS linear system of ``cfg`` at main-rotor speed ``speed_hz`` (Hz)."""
     omega = 2.0 * np.pi * speed_hz
-    tree, placements, bodies, objects = build_system(cfg, omega)
+    trunk = rigid_trunk(cfg, omega)
+    tree, placements, bodies, objects = build_system(cfg, omega, trunk=trunk)
     joints = tree.joints
     n_tree = len(joints)
     residual = set_nominal_forces(tree, placements, objects, n_tree)
-    M, D, K = jacobians(tree)
+    M, D, K = jacobians(cfg, omega, tree, placements, trunk)
     K = K + tension_correction(cfg, omega, placements, joints, tree.n)
     free = np.concatenate([[not j.driven for j in joints], np.ones(tree.n - n_tree, dtype=bool)])
     T = hub_relative(placements, joints, tree.n)[np.ix_(free, free)]

@@ -1,9 +1,11 @@
-"""An elastic piece as an Exudyn ObjectGenericODE2 on a link of the kinematic tree (minimal coordinates).
+"""A blade's elastic pieces as one Exudyn ObjectGenericODE2 on the kinematic tree (minimal coordinates).
 
-The object's coordinates are the whole tree's (its NodeGenericODE2) followed by the piece's normal-mode
-coordinates (a NodeGenericODE2 of its own, if it has modes). Its *frame* is the base link's frame,
+The object's coordinates are the whole tree's (its NodeGenericODE2) followed by the pieces' modal
+coordinates (a NodeGenericODE2 per piece with modes). A piece's *frame* is its base link's frame,
 turned into blade axes and moved to the piece's inboard node (constant ``frame`` and ``origin_m`` in link
-axes). The piece's coordinates z are its tree interface coordinates (:mod:`h9.fembs.pieces`) and its modes.
+axes); its coordinates z are its tree interface coordinates (:mod:`h9.fembs.pieces`) and its modes.
+The bases of a blade's pieces lie on one path from the tree's root, so one forward-kinematics pass
+per call serves them all (:class:`BladeObject`).
 
 Equations (Kane's form for the particles of :class:`h9.fembs.pieces.Particles`): with the frame's
 twist nu_r = (v, omega) in frame axes, v of the origin, and nu = (nu_r, z'), a particle at r(z) moves
@@ -27,7 +29,7 @@ coupling (hinges, hub, suspension, fuselage) is in h9's linearization.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import exudyn as exu
 import numpy as np
@@ -47,10 +49,10 @@ class PathJoint:
     coordinate: int
     revolute: bool
     axis: int
-    transform: np.ndarray
-    """joint frame in parent-link axes"""
-    offset: np.ndarray
-    """joint position relative to the parent link's origin, parent-link axes (m)"""
+    transform: np.ndarray | None
+    """joint frame in parent-link axes (None: the identity)"""
+    offset: np.ndarray | None
+    """joint position relative to the parent link's origin, parent-link axes (m; None: zero)"""
 
 
 def tree_path(joints: list[Joint], link: int) -> list[PathJoint]:
@@ -72,43 +74,92 @@ def tree_path(joints: list[Joint], link: int) -> list[PathJoint]:
     return out
 
 
-def _rotation(axis: int, angle: complex) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    i, k = (axis + 1) % 3, (axis + 2) % 3
-    R = np.eye(3, dtype=complex)
-    R[i, i], R[i, k], R[k, i], R[k, k] = c, -s, s, c
-    return R
-
-
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b for (..., 3) arrays (np.cross is slow on small arrays)."""
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], axis=-1)
+    """Row-wise a x b for (n, 3) arrays."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
+def _moment(r: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """sum_p r_p x f_p for (P, 3) arrays."""
+    m = r.T @ f
+    return np.array([m[1, 2] - m[2, 1], m[2, 0] - m[0, 2], m[0, 1] - m[1, 0]])
+
+
+@dataclass(frozen=True)
+class PathState:
+    """The path's joints at complex coordinates q + i h q': axes and points (global), frame after each joint."""
+
+    axes: np.ndarray
+    points: np.ndarray
+    frames: list[tuple[np.ndarray, np.ndarray]]
+    """(A, x) of every joint's link: axes and origin, global"""
+    rates: np.ndarray
+    """q' of the path joints"""
+
+
+class Path:
+    """Forward kinematics along a tree path (:func:`tree_path`), evaluated at complex coordinates."""
+
+    def __init__(self, path: list[PathJoint]):
+        self.joints = [replace(pj, offset=None if not np.any(pj.offset) else pj.offset,
+                               transform=None if np.array_equal(pj.transform, np.eye(3)) else pj.transform)
+                       for pj in path]
+        self.index = np.array([pj.coordinate for pj in path])
+        self.revolute = np.array([pj.revolute for pj in path])
+
+    def evaluate(self, q: np.ndarray, qd: np.ndarray) -> PathState:
+        rates = qd[self.index]
+        qc = q[self.index] + 1j * COMPLEX_STEP * rates
+        A = np.eye(3, dtype=complex)
+        x = np.zeros(3, dtype=complex)
+        n = len(self.joints)
+        axes = np.empty((n, 3), dtype=complex)
+        points = np.empty((n, 3), dtype=complex)
+        frames = []
+        for i, (pj, angle) in enumerate(zip(self.joints, qc)):
+            if pj.offset is not None:
+                x = x + A @ pj.offset
+            if pj.transform is not None:
+                A = A @ pj.transform
+            a = A[:, pj.axis]
+            axes[i] = a
+            points[i] = x
+            if pj.revolute:  # A R_axis(angle): the other two columns turn
+                c, s = np.cos(angle), np.sin(angle)
+                j, k = (pj.axis + 1) % 3, (pj.axis + 2) % 3
+                A = A.copy()
+                A[:, j], A[:, k] = c * A[:, j] + s * A[:, k], c * A[:, k] - s * A[:, j]
+            else:
+                x = x + a * angle
+            frames.append((A, x))
+        return PathState(axes, points, frames, rates)
 
 
 class FlexBody:
-    """One piece on a tree link: Exudyn user functions for its mass matrix and forces (module docstring).
+    """One piece on its base link (module docstring): its contributions to its blade object's mass matrix
+    and forces.
 
-    ``path``: :func:`tree_path` to the base link; ``frame``, ``origin_m``: the piece's axes and inboard
-    node in base-link axes; ``tree_coordinates``: the tree coordinates among the piece's coordinates
-    (its outboard interface, in :data:`h9.fembs.pieces.TIP_NAMES` order); ``n_tree``: the tree's size;
-    ``omega``: rotor speed (rad/s) of the prestress; ``stiffening``: with the geometric stiffness.
+    ``depth``: how many joints of the blade's :class:`Path` lead to the base link; ``frame``, ``origin_m``:
+    the piece's axes and inboard node in base-link axes; ``z_index``: the piece's coordinates among the
+    object's (its interface joints, in :data:`h9.fembs.pieces.TIP_NAMES` order, then its modes); ``omega``:
+    rotor speed (rad/s) of the prestress; ``stiffening``: with the geometric stiffness.
     """
 
-    def __init__(self, piece: Piece, path: list[PathJoint], frame: np.ndarray, origin_m: np.ndarray,
-                 tree_coordinates: list[int], n_tree: int, omega: float, stiffening: bool):
+    def __init__(self, piece: Piece, depth: int, frame: np.ndarray, origin_m: np.ndarray, z_index: np.ndarray,
+                 omega: float, stiffening: bool):
+        if len(z_index) != piece.n:
+            raise ValueError(f"the piece has {piece.n} coordinates, got {len(z_index)}")
         self.piece = piece
-        self.path = path
+        self.depth = depth
         self.frame = np.asarray(frame, dtype=complex)
         self.origin = np.asarray(origin_m, dtype=complex)
-        self.path_index = np.array([p.coordinate for p in path])
-        self.n_tree = n_tree
-        self.n = n_tree + piece.n_modal
-        self.z_index = np.concatenate([np.asarray(tree_coordinates, dtype=int),
-                                       n_tree + np.arange(piece.n_modal)]).astype(int)
-        if len(tree_coordinates) != piece.n_tip:
-            raise ValueError(f"the piece has {piece.n_tip} interface coordinates, got {len(tree_coordinates)}")
-        self.stiffness = piece.reduced(piece.K0) + (omega**2 * piece.reduced(piece.KN_exact) if stiffening else 0.0)
+        self.z_index = np.asarray(z_index, dtype=int)
+        K0, KN = piece.stiffness
+        self.stiffness = K0 + omega**2 * KN if stiffening else K0
         P = piece.particles
         self.m = P.mass
         self.x = P.position
@@ -120,37 +171,17 @@ class FlexBody:
         self.theta_flat = P.rotation.reshape(-1, P.rotation.shape[2])
         self.total_mass = float(np.sum(P.mass))
 
-    # ---- kinematics of the frame ----------------------------------------------------------------
-
-    def frame_kinematics(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """J (6 x path joints), twist J q' and bias J' q' of the frame, (v, omega) in frame axes."""
-        h = COMPLEX_STEP
-        qp, qdp = q[self.path_index], qd[self.path_index]
-        qc = qp + 1j * h * qdp
-        A = np.eye(3, dtype=complex)
-        x = np.zeros(3, dtype=complex)
-        axes, points = [], []
-        for pj, angle in zip(self.path, qc):
-            x = x + A @ pj.offset
-            A = A @ pj.transform
-            a = A[:, pj.axis]
-            axes.append(a)
-            points.append(x)
-            if pj.revolute:
-                A = A @ _rotation(pj.axis, angle)
-            else:
-                x = x + a * angle
+    def frame_kinematics(self, path: Path, state: PathState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """J (6 x ``depth`` path joints), twist J q' and bias J' q' of the frame, (v, omega) in frame axes."""
+        d = self.depth
+        A, x = state.frames[d - 1]
         xb = x + A @ self.origin
         Ab = A @ self.frame
-        axes_a, points_a = np.array(axes), np.array(points)
-        rev = np.array([pj.revolute for pj in self.path])
-        v_cols = np.where(rev[:, None], _cross(axes_a, xb[None, :] - points_a), axes_a)
-        w_cols = np.where(rev[:, None], axes_a, 0.0)
-        J = np.vstack([Ab.T @ v_cols.T, Ab.T @ w_cols.T])
-        twist = J @ qdp
-        return J.real, twist.real, twist.imag / h
-
-    # ---- particles -------------------------------------------------------------------------------
+        axes, points, rev = state.axes[:d], state.points[:d], path.revolute[:d]
+        v_cols = np.where(rev[:, None], _cross(axes, xb[None, :] - points), axes)
+        J = np.vstack([Ab.T @ v_cols.T, Ab.T @ (axes * rev[:, None]).T])
+        twist = J @ state.rates[:d]
+        return J.real, twist.real, twist.imag / COMPLEX_STEP
 
     def particles(self, z: np.ndarray, zd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Positions r, velocities r' (relative to the frame), the bias r''_b of every particle and the pair
@@ -188,33 +219,27 @@ class FlexBody:
             R[self.pair] += 0.5 * dq @ self.theta
         return R
 
-    # ---- Exudyn user functions -------------------------------------------------------------------
-
-    def force(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
-        """Generalized forces on the object's coordinates (RHS)."""
-        y, yd = np.asarray(y), np.asarray(yd)
-        J, (v, w), (bv, bw) = self._split(*self.frame_kinematics(y, yd))
+    def add_force(self, out: np.ndarray, path: Path, state: PathState, y: np.ndarray, yd: np.ndarray) -> None:
+        """Add the piece's generalized forces (RHS) to ``out`` (the object's coordinates)."""
+        J, twist, bias = self.frame_kinematics(path, state)
+        v, w, bv, bw = twist[:3], twist[3:], bias[:3], bias[3:]
         z, zd = y[self.z_index], yd[self.z_index]
         r, rd, rb, th = self.particles(z, zd)
-        a = (bv + np.cross(w, v)) + _cross(bw[None, :], r) + _cross(w[None, :], _cross(w[None, :], r) + 2.0 * rd) + rb
+        W = skew(w)
+        a = (bv + W @ v) + r @ (skew(bw) + W @ W).T + (2.0 * rd) @ W.T + rb
         ma = self.m[:, None] * a
-        Qr = np.concatenate([ma.sum(axis=0), _cross(r, ma).sum(axis=0)])
-        Qz = self.transposed_map(th, ma)
-        out = np.zeros(self.n)
-        out[self.path_index] -= J.T @ Qr
-        out[self.z_index] -= Qz + self.stiffness @ z
-        return out
+        Qr = np.concatenate([ma.sum(axis=0), _moment(r, ma)])
+        out[path.index[: self.depth]] -= J.T @ Qr
+        out[self.z_index] -= self.transposed_map(th, ma) + self.stiffness @ z
 
-    def mass(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
-        """Mass matrix on the object's coordinates."""
-        y, yd = np.asarray(y), np.asarray(yd)
-        J = self.frame_kinematics(y, yd)[0]
+    def add_mass(self, out: np.ndarray, path: Path, state: PathState, y: np.ndarray) -> None:
+        """Add the piece's mass matrix to ``out`` (the object's coordinates)."""
+        J = self.frame_kinematics(path, state)[0]
         z = y[self.z_index]
         r, _, _, th = self.particles(z, np.zeros_like(z))
         R = self.jacobian_map(th)
         m = self.m
         S = m @ r
-        Irr = np.eye(3) * np.sum(m * np.sum(r * r, axis=1)) - np.einsum("p,pi,pj->ij", m, r, r)
         rx = np.zeros((len(m), 3, 3))
         rx[:, 0, 1], rx[:, 0, 2], rx[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]
         rx[:, 1, 0], rx[:, 2, 0], rx[:, 2, 1] = r[:, 2], -r[:, 1], r[:, 0]
@@ -222,18 +247,36 @@ class FlexBody:
         Mrr[:3, :3] = self.total_mass * np.eye(3)
         Mrr[:3, 3:] = -skew(S)
         Mrr[3:, :3] = skew(S)
-        Mrr[3:, 3:] = Irr
+        Mrr[3:, 3:] = np.eye(3) * np.sum(m * np.sum(r * r, axis=1)) - np.einsum("p,pi,pj->ij", m, r, r)
         Mrz = np.vstack([np.einsum("p,pik->ik", m, R), np.einsum("p,pij,pjk->ik", m, rx, R)])
-        Mzz = np.einsum("p,pik,pil->kl", m, R, R)
-        out = np.zeros((self.n, self.n))
-        pi, zi = self.path_index, self.z_index
+        pi, zi = path.index[: self.depth], self.z_index
         out[np.ix_(pi, pi)] += J.T @ Mrr @ J
         out[np.ix_(pi, zi)] += J.T @ Mrz
         out[np.ix_(zi, pi)] += Mrz.T @ J
-        out[np.ix_(zi, zi)] += Mzz
+        out[np.ix_(zi, zi)] += np.einsum("p,pik,pil->kl", m, R, R)
+
+
+class BladeObject:
+    """The Exudyn user functions of one blade: its pieces (:class:`FlexBody`) on one :class:`Path`, ``n``
+    object coordinates."""
+
+    def __init__(self, path: Path, bodies: list[FlexBody], n: int):
+        self.path, self.bodies, self.n = path, bodies, n
+
+    def force(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
+        """Generalized forces on the object's coordinates (RHS)."""
+        y, yd = np.asarray(y), np.asarray(yd)
+        state = self.path.evaluate(y, yd)
+        out = np.zeros(self.n)
+        for b in self.bodies:
+            b.add_force(out, self.path, state, y, yd)
         return out
 
-    @staticmethod
-    def _split(J: np.ndarray, twist: np.ndarray, bias: np.ndarray):
-        return J, (twist[:3], twist[3:]), (bias[:3], bias[3:])
-
+    def mass(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
+        """Mass matrix on the object's coordinates."""
+        y, yd = np.asarray(y), np.asarray(yd)
+        state = self.path.evaluate(y, yd)
+        out = np.zeros((self.n, self.n))
+        for b in self.bodies:
+            b.add_mass(out, self.path, state, y)
+        return out

@@ -42,7 +42,7 @@ element's polynomials, so the particles' kinetic energy is the FE element's cons
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -127,6 +127,11 @@ class Piece:
     def reduced(self, A: np.ndarray) -> np.ndarray:
         """basis^T A basis."""
         return self.basis.T @ A @ self.basis
+
+    @cached_property
+    def stiffness(self) -> tuple[np.ndarray, np.ndarray]:
+        """K0 and KN_exact (per Omega^2) on the piece's coordinates."""
+        return self.reduced(self.K0), self.reduced(self.KN_exact)
 
 
 def cuts_m(blade: BladeConfig) -> list[float]:

@@ -12,6 +12,7 @@ mass is in its flexible body on the link of its inboard joint (the hub for the r
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,13 +44,15 @@ class Placement:
     """the blade root (rotor centre), global"""
 
 
-def add_blades(cfg: ModelConfig, joints: list[Joint], hub: int, centre: np.ndarray) -> list[Placement]:
-    """Append every blade's joints to the hub link ``hub`` (frame z = rotor axis, blades rooted at ``centre``);
-    return the pieces' placements, blade by blade, root first."""
+def add_blades(cfg: ModelConfig, joints: list[Joint], hub: int, centre: np.ndarray,
+               blades: Sequence[int] | None = None) -> list[Placement]:
+    """Append the joints of every blade (or of ``blades``, 0-based) to the hub link ``hub`` (frame z = rotor
+    axis, blades rooted at ``centre``); return the pieces' placements, blade by blade, root first."""
     d3 = np.deg2rad(cfg.rotor.delta3_deg)
+    azimuths = blade_azimuths(cfg)
     out = []
-    for k, psi in enumerate(blade_azimuths(cfg)):
-        blade = cfg.blades[k]
+    for k in range(len(azimuths)) if blades is None else blades:
+        psi, blade = azimuths[k], cfg.blades[k]
         B = joints[hub].frame @ rot_z(psi)
         first, base = len(joints), hub
         hinges = {round(x, 12): name for name, x in (("flap_hinge", blade.flap_hinge_m),
