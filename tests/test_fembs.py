@@ -139,3 +139,29 @@ def test_reference_state_is_an_equilibrium_and_dofs_are_labelled():
     modal = [i for i, lab in enumerate(s.dof_labels) if ".m" in lab]
     assert set(np.asarray(s.dof_family)[modal]) == {"S", "L", "F", "T"}
     assert np.all(np.isnan(s.dof_position_m[modal]))
+
+
+@pytest.fixture(scope="module")
+def h9_systems():
+    cfg = config.load("h9", {"blade.n_modes": MODES})
+    return cfg, {m: linear_system(cfg, 6.0, m) for m in ("fem", "fembs")}
+
+
+@pytest.mark.parametrize("analysis", ["frozen", "mbc"])
+def test_h9_fembs_is_fem_at_6_hz(h9_systems, analysis):
+    """The free H9 at 6 Hz: FEMBS = FEM within 0.05 % for every mode from 1 to 60 Hz, with the same labels."""
+    from h9.analysis import analyse
+
+    _, systems = h9_systems
+    fem, fembs = (analyse(systems[m], analysis, n_modes=70) for m in ("fem", "fembs"))
+    band = (fem.frequency_hz >= 1.0) & (fem.frequency_hz <= 60.0)
+    assert band.sum() > 40
+    assert fembs.labels[: len(band)] == fem.labels
+    assert fembs.frequency_hz[: len(band)][band] == pytest.approx(fem.frequency_hz[band], rel=5e-4)
+
+
+def test_h9_rotor_turned_by_a_blade_spacing_has_the_same_eigenvalues(h9_systems):
+    cfg, systems = h9_systems
+    turned = linear_system(cfg.replace(**{"rotor.azimuth_deg": 36.0}), 6.0, "fembs")
+    f0, f36 = (solve(s, 60).frequency_hz for s in (systems["fembs"], turned))
+    assert f36 == pytest.approx(f0, rel=1e-7, abs=1e-6)
