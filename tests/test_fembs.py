@@ -28,8 +28,7 @@ def moving(f):
 @pytest.mark.parametrize("model, pitch", [("blade_clamped", 30.0), ("blade_articulated", 30.0)])
 def test_particles_carry_the_fe_consistent_mass(model, pitch):
     for piece in blade_pieces(config.load(model).blade, pitch, 40):
-        P = piece.particles
-        M = np.einsum("p,pik,pil->kl", P.mass, P.linear, P.linear)
+        M = piece.particles.mass_matrix()
         exact = piece.reduced(piece.M)
         assert np.max(np.abs(M - exact)) < 1e-12 * np.max(np.abs(exact))
 

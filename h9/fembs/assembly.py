@@ -43,7 +43,7 @@ import exudyn as exu
 import numpy as np
 
 from h9.config import ConfigError, ModelConfig
-from h9.fembs.body import BladeObject, FlexBody, Path, tree_path
+from h9.fembs.body import BladeObject, FlexBody, tree_path
 from h9.fembs.rotor import Placement, add_blades
 from h9.linear import Dofs, LinearSystem
 from h9.mbs.helicopter import helicopter_joints
@@ -116,12 +116,13 @@ def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = 
     stiffening = cfg.blade.geometric_stiffening
     for k in dict.fromkeys(p.blade for p in placements):
         pieces = [p for p in placements if p.blade == k]
-        path = Path(tree_path(joints, pieces[-1].base))
-        depth = {int(c): i + 1 for i, c in enumerate(path.index)}
+        path = tree_path(joints, pieces[-1].base)
+        depth = {pj.coordinate: i + 1 for i, pj in enumerate(path)}
         nodes, blade_bodies, n_obj = [tree.node], [], n_tree
         for p in pieces:
             z_index = np.concatenate([np.asarray(p.tip_joints, dtype=int), n_obj + np.arange(p.piece.n_modal)])
-            blade_bodies.append(FlexBody(p.piece, depth[p.base], p.frame, p.origin_m, z_index, omega, stiffening))
+            blade_bodies.append(FlexBody.on_link(p.piece, depth[p.base], p.frame, p.origin_m, z_index, omega,
+                                                 stiffening))
             if p.piece.n_modal:
                 zeros = [0.0] * p.piece.n_modal
                 nodes.append(tree.mbs.AddNode(exu.itemInterface.NodeGenericODE2(

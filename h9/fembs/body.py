@@ -5,13 +5,19 @@ coordinates (a NodeGenericODE2 per piece with modes). A piece's *frame* is its b
 turned into blade axes and moved to the piece's inboard node (constant ``frame`` and ``origin_m`` in link
 axes); its coordinates z are its tree interface coordinates (:mod:`h9.fembs.pieces`) and its modes.
 The bases of a blade's pieces lie on one path from the tree's root, so one forward-kinematics pass
-per call serves them all (:class:`BladeObject`).
+per call serves them all, and their particles are one set (a frame number per particle), so that each
+call is a few array operations (:class:`BladeObject`).
 
 Equations (Kane's form for the particles of :class:`h9.fembs.pieces.Particles`): with the frame's
 twist nu_r = (v, omega) in frame axes, v of the origin, and nu = (nu_r, z'), a particle at r(z) moves
 with V = v + omega x r + r' = B nu, B = [I, -[r]x, dr/dz], and accelerates with
-a = B nu' + omega x v + omega x (omega x r) + 2 omega x r' + r''_b (r''_b: the second-order part of the
-pair points' rotation, theta' x (theta' x d)). The generalized inertia force is sum m B^T a. The
+a = B nu' + omega x v + omega x (omega x r) + 2 omega x r' + r''_b (r''_b: the second-order part of a
+rotating offset, theta' x (theta' x d)). The generalized inertia force is sum m B^T a. A section is a
+pair of points at c +- e (axis point c, offset e = Lambda(theta) d): a pair of mass m/2 each sums to
+m (c x a_c + e x a_e) in the moments and m (dc/dz^T a_c + de/dz^T a_e) in the generalized forces, with
+a_c = a(c) and a_e = omega x (omega x e) + omega' x e + 2 omega x e' + e''_b, so the axis point (the
+section's mass) and each offset (the pair's mass) are particles of their own, the offsets without the
+frame's translation. The
 frame's twist is nu_r = J(q) q' along the tree path from the inertial root to the base link; J and
 the bias J' q' come from the path's forward kinematics evaluated once at complex coordinates
 q + i h q' (complex step, exact to round-off). Hence
@@ -29,10 +35,12 @@ coupling (hinges, hub, suspension, fuselage) is in h9's linearization.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import cmath
+from dataclasses import dataclass
 
 import exudyn as exu
 import numpy as np
+import scipy.linalg as sla
 
 from h9.fembs.pieces import Piece
 from h9.mbs.tree import Joint
@@ -49,10 +57,10 @@ class PathJoint:
     coordinate: int
     revolute: bool
     axis: int
-    transform: np.ndarray | None
-    """joint frame in parent-link axes (None: the identity)"""
-    offset: np.ndarray | None
-    """joint position relative to the parent link's origin, parent-link axes (m; None: zero)"""
+    transform: np.ndarray
+    """joint frame in parent-link axes"""
+    offset: np.ndarray
+    """joint position relative to the parent link's origin, parent-link axes (m)"""
 
 
 def tree_path(joints: list[Joint], link: int) -> list[PathJoint]:
@@ -83,200 +91,236 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _moment(r: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """sum_p r_p x f_p for (P, 3) arrays."""
-    m = r.T @ f
-    return np.array([m[1, 2] - m[2, 1], m[2, 0] - m[0, 2], m[0, 1] - m[1, 0]])
-
-
 @dataclass(frozen=True)
 class PathState:
-    """The path's joints at complex coordinates q + i h q': axes and points (global), frame after each joint."""
+    """The path's joints at complex coordinates q + i h q': axes and points (global), and the link frames
+    (A, x: axes and origin, global) at the requested depths."""
 
     axes: np.ndarray
     points: np.ndarray
-    frames: list[tuple[np.ndarray, np.ndarray]]
-    """(A, x) of every joint's link: axes and origin, global"""
+    frames: dict[int, tuple[np.ndarray, np.ndarray]]
     rates: np.ndarray
     """q' of the path joints"""
 
 
 class Path:
-    """Forward kinematics along a tree path (:func:`tree_path`), evaluated at complex coordinates."""
+    """Forward kinematics along a tree path (:func:`tree_path`) at complex coordinates, in plain Python
+    arithmetic (a few hundred scalar operations: faster than numpy's 3-vectors); ``depths``: after how many
+    joints the link frames are wanted."""
 
-    def __init__(self, path: list[PathJoint]):
-        self.joints = [replace(pj, offset=None if not np.any(pj.offset) else pj.offset,
-                               transform=None if np.array_equal(pj.transform, np.eye(3)) else pj.transform)
-                       for pj in path]
+    def __init__(self, path: list[PathJoint], depths: set[int]):
+        self.steps = [(pj.revolute, pj.axis,
+                       None if np.array_equal(pj.transform, np.eye(3)) else pj.transform.tolist(),
+                       None if not np.any(pj.offset) else pj.offset.tolist()) for pj in path]
         self.index = np.array([pj.coordinate for pj in path])
         self.revolute = np.array([pj.revolute for pj in path])
+        self.depths = set(depths)
 
     def evaluate(self, q: np.ndarray, qd: np.ndarray) -> PathState:
         rates = qd[self.index]
-        qc = q[self.index] + 1j * COMPLEX_STEP * rates
-        A = np.eye(3, dtype=complex)
-        x = np.zeros(3, dtype=complex)
-        n = len(self.joints)
-        axes = np.empty((n, 3), dtype=complex)
-        points = np.empty((n, 3), dtype=complex)
-        frames = []
-        for i, (pj, angle) in enumerate(zip(self.joints, qc)):
-            if pj.offset is not None:
-                x = x + A @ pj.offset
-            if pj.transform is not None:
-                A = A @ pj.transform
-            a = A[:, pj.axis]
-            axes[i] = a
-            points[i] = x
-            if pj.revolute:  # A R_axis(angle): the other two columns turn
-                c, s = np.cos(angle), np.sin(angle)
-                j, k = (pj.axis + 1) % 3, (pj.axis + 2) % 3
-                A = A.copy()
-                A[:, j], A[:, k] = c * A[:, j] + s * A[:, k], c * A[:, k] - s * A[:, j]
+        qc = (q[self.index] + 1j * COMPLEX_STEP * rates).tolist()
+        cols = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]  # A's columns
+        x = [0.0, 0.0, 0.0]
+        axes, points, frames = [], [], {}
+        for d, ((revolute, axis, T, o), angle) in enumerate(zip(self.steps, qc), start=1):
+            if o is not None:
+                x = [x[i] + cols[0][i] * o[0] + cols[1][i] * o[1] + cols[2][i] * o[2] for i in range(3)]
+            if T is not None:
+                cols = [[cols[0][i] * T[0][j] + cols[1][i] * T[1][j] + cols[2][i] * T[2][j] for i in range(3)]
+                        for j in range(3)]
+            a = cols[axis]
+            axes.append(a)
+            points.append(x)
+            if revolute:  # A R_axis(angle): the other two columns turn
+                c, s = cmath.cos(angle), cmath.sin(angle)
+                j, k = (axis + 1) % 3, (axis + 2) % 3
+                cj, ck = cols[j], cols[k]
+                cols = list(cols)
+                cols[j] = [c * cj[i] + s * ck[i] for i in range(3)]
+                cols[k] = [c * ck[i] - s * cj[i] for i in range(3)]
             else:
-                x = x + a * angle
-            frames.append((A, x))
-        return PathState(axes, points, frames, rates)
+                x = [x[i] + a[i] * angle for i in range(3)]
+            if d in self.depths:
+                frames[d] = (np.array(cols, dtype=complex).T, np.array(x, dtype=complex))
+        return PathState(np.array(axes, dtype=complex), np.array(points, dtype=complex), frames, rates)
 
 
+@dataclass(frozen=True)
 class FlexBody:
-    """One piece on its base link (module docstring): its contributions to its blade object's mass matrix
-    and forces.
+    """One piece on its base link (module docstring).
 
     ``depth``: how many joints of the blade's :class:`Path` lead to the base link; ``frame``, ``origin_m``:
-    the piece's axes and inboard node in base-link axes; ``z_index``: the piece's coordinates among the
-    object's (its interface joints, in :data:`h9.fembs.pieces.TIP_NAMES` order, then its modes); ``omega``:
-    rotor speed (rad/s) of the prestress; ``stiffening``: with the geometric stiffness.
+    the piece's axes and inboard node in base-link axes; ``z_index``: the piece's coordinates among its
+    object's (its interface joints, in :data:`h9.fembs.pieces.TIP_NAMES` order, then its modes);
+    ``stiffness``: K0 + Omega^2 KN_exact (or K0 alone without geometric stiffening) on them.
     """
 
-    def __init__(self, piece: Piece, depth: int, frame: np.ndarray, origin_m: np.ndarray, z_index: np.ndarray,
-                 omega: float, stiffening: bool):
+    piece: Piece
+    depth: int
+    frame: np.ndarray
+    origin_m: np.ndarray
+    z_index: np.ndarray
+    stiffness: np.ndarray
+
+    @classmethod
+    def on_link(cls, piece: Piece, depth: int, frame: np.ndarray, origin_m: np.ndarray, z_index: np.ndarray,
+                omega: float, stiffening: bool) -> FlexBody:
+        """The piece with its stiffness at rotor speed ``omega`` (rad/s), with or without geometric stiffening."""
         if len(z_index) != piece.n:
             raise ValueError(f"the piece has {piece.n} coordinates, got {len(z_index)}")
-        self.piece = piece
-        self.depth = depth
-        self.frame = np.asarray(frame, dtype=complex)
-        self.origin = np.asarray(origin_m, dtype=complex)
-        self.z_index = np.asarray(z_index, dtype=int)
         K0, KN = piece.stiffness
-        self.stiffness = K0 + omega**2 * KN if stiffening else K0
-        P = piece.particles
-        self.m = P.mass
-        self.x = P.position
-        self.lin = P.linear
-        self.lin_flat = P.linear.reshape(-1, P.linear.shape[2])
-        self.pair = P.pair
-        self.d = P.offset
-        self.theta = P.rotation
-        self.theta_flat = P.rotation.reshape(-1, P.rotation.shape[2])
-        self.total_mass = float(np.sum(P.mass))
+        return cls(piece, depth, np.asarray(frame, dtype=complex), np.asarray(origin_m, dtype=complex),
+                   np.asarray(z_index, dtype=int), K0 + omega**2 * KN if stiffening else K0)
 
-    def frame_kinematics(self, path: Path, state: PathState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """J (6 x ``depth`` path joints), twist J q' and bias J' q' of the frame, (v, omega) in frame axes."""
-        d = self.depth
-        A, x = state.frames[d - 1]
-        xb = x + A @ self.origin
-        Ab = A @ self.frame
-        axes, points, rev = state.axes[:d], state.points[:d], path.revolute[:d]
+
+class BladeObject:
+    """The Exudyn user functions of one blade: its pieces (:class:`FlexBody`, root first) on one :class:`Path`
+    as one set of Gauss points (axis points and section offsets), ``n`` object coordinates."""
+
+    def __init__(self, path: list[PathJoint], bodies: list[FlexBody], n: int):
+        self.path = Path(path, {b.depth for b in bodies})
+        self.bodies, self.n = bodies, n
+        self.z_index = np.concatenate([b.z_index for b in bodies])
+        nz = len(self.z_index)
+        cols = np.cumsum([0] + [b.piece.n for b in bodies])
+        parts = [b.piece.particles for b in bodies]
+        rows = np.cumsum([0] + [len(P.mass) for P in parts])
+        G = rows[-1]
+        self.m = np.concatenate([P.mass for P in parts])
+        self.x = np.concatenate([P.position for P in parts])
+        self.d = np.concatenate([P.offset for P in parts])
+        self.mu = np.concatenate([P.offset_mass for P in parts])
+        self.frame_of = np.concatenate([np.full(len(P.mass), f) for f, P in enumerate(parts)])
+        self.per_frame = (self.frame_of[None, :] == np.arange(len(bodies))[:, None]).astype(float)
+        self.translation = np.zeros((G, 3, nz))
+        self.rotation = np.zeros((G, 3, nz))
+        for f, P in enumerate(parts):
+            self.translation[rows[f]: rows[f + 1], :, cols[f]: cols[f + 1]] = P.translation
+            self.rotation[rows[f]: rows[f + 1], :, cols[f]: cols[f + 1]] = P.rotation
+        self.N = self.translation.reshape(-1, nz)
+        self.T = self.rotation.reshape(-1, nz)
+        self.stiffness = sla.block_diag(*[b.stiffness for b in bodies])
+        self.slices = [slice(rows[f], rows[f + 1]) for f in range(len(bodies))]
+        self._frames: tuple[bytes, tuple] = (b"", ())
+        self._sections: tuple[bytes, tuple] = (b"", ())
+
+    # ---- kinematics ------------------------------------------------------------------------------
+
+    def frame_kinematics(self, state: PathState, b: FlexBody) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """J (6 x ``depth`` path joints), twist J q' and bias J' q' of a piece's frame, (v, omega) in its axes."""
+        d = b.depth
+        A, x = state.frames[d]
+        xb = x + A @ b.origin_m
+        Ab = A @ b.frame
+        axes, points, rev = state.axes[:d], state.points[:d], self.path.revolute[:d]
         v_cols = np.where(rev[:, None], _cross(axes, xb[None, :] - points), axes)
         J = np.vstack([Ab.T @ v_cols.T, Ab.T @ (axes * rev[:, None]).T])
         twist = J @ state.rates[:d]
         return J.real, twist.real, twist.imag / COMPLEX_STEP
 
-    def particles(self, z: np.ndarray, zd: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Positions r, velocities r' (relative to the frame), the bias r''_b of every particle and the pair
-        points' section rotations theta."""
-        r = self.x + (self.lin_flat @ z).reshape(-1, 3)
-        rd = (self.lin_flat @ zd).reshape(-1, 3)
-        rb = np.zeros_like(r)
-        th = (self.theta_flat @ z).reshape(-1, 3)
-        if len(self.pair):
-            thd = (self.theta_flat @ zd).reshape(-1, 3)
-            d = self.d
-            td, tdd, ttd = np.sum(th * d, axis=1), np.sum(thd * d, axis=1), np.sum(th * thd, axis=1)
-            r[self.pair] += 0.5 * (th * td[:, None] - d * np.sum(th * th, axis=1)[:, None])
-            rd[self.pair] += 0.5 * (th * tdd[:, None] + thd * td[:, None]) - d * ttd[:, None]
-            rb[self.pair] = thd * tdd[:, None] - d * np.sum(thd * thd, axis=1)[:, None]
-        return r, rd, rb, th
+    def sections(self, z: np.ndarray, zd: np.ndarray):
+        """Axis points c and their velocities c' (G x 3), section rotations theta and their rates (G x 3), the
+        offsets e = Lambda(theta) d, their velocities e' and biases e''_b (G x 3 offsets x 3)."""
+        c = self.x + (self.N @ z).reshape(-1, 3)
+        cd = (self.N @ zd).reshape(-1, 3)
+        th = (self.T @ z).reshape(-1, 1, 3)
+        thd = (self.T @ zd).reshape(-1, 1, 3)
+        d = self.d
+        td, tdd, ttd = np.sum(th * d, axis=2), np.sum(thd * d, axis=2), np.sum(th * thd, axis=2)
+        e = d + _cross(th, d) + 0.5 * (th * td[..., None] - d * np.sum(th * th, axis=2)[..., None])
+        ed = _cross(thd, d) + 0.5 * (thd * td[..., None] + th * tdd[..., None]) - d * ttd[..., None]
+        eb = thd * tdd[..., None] - d * np.sum(thd * thd, axis=2)[..., None]
+        return c, cd, th, e, ed, eb
 
-    def transposed_map(self, th: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """(dr/dz)^T f for per-particle vectors f (P x 3): the generalized force of the forces f."""
-        out = self.lin_flat.T @ f.ravel()
-        if len(self.pair):
-            d, fp = self.d, f[self.pair]
-            u = 0.5 * (d * np.sum(th * fp, axis=1)[:, None] + fp * np.sum(th * d, axis=1)[:, None]) \
-                - th * np.sum(d * fp, axis=1)[:, None]
-            out += self.theta_flat.T @ u.ravel()
-        return out
+    def offset_transpose(self, th: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """sum_k (de_k/dtheta)^T f_k per Gauss point (G x 3) for offset forces f (G x 3 x 3)."""
+        d = self.d
+        g = _cross(d, f) + 0.5 * (f * np.sum(th * d, axis=2)[..., None] + d * np.sum(th * f, axis=2)[..., None]
+                                  - 2.0 * th * np.sum(d * f, axis=2)[..., None])
+        return g.sum(axis=1)
 
-    def jacobian_map(self, th: np.ndarray) -> np.ndarray:
-        """dr/dz of every particle (P x 3 x n)."""
-        R = self.lin.copy()
-        if len(self.pair):
-            d = self.d
-            dq = (np.einsum("pi,pj->pij", th, d) + np.sum(th * d, axis=1)[:, None, None] * np.eye(3)
-                  - 2.0 * np.einsum("pi,pj->pij", d, th))
-            R[self.pair] += 0.5 * dq @ self.theta
-        return R
+    def offset_jacobian(self, th: np.ndarray) -> np.ndarray:
+        """de_k/dz (G x 3 offsets x 3 x nz)."""
+        d = self.d
+        t = np.broadcast_to(th, d.shape)
+        De = (-np.array([[skew(dk) for dk in dg] for dg in d])
+              + 0.5 * (np.sum(t * d, axis=2)[..., None, None] * np.eye(3) + np.einsum("gki,gkj->gkij", t, d)
+                       - 2.0 * np.einsum("gki,gkj->gkij", d, t)))
+        return np.einsum("gkij,gjn->gkin", De, self.rotation)
 
-    def add_force(self, out: np.ndarray, path: Path, state: PathState, y: np.ndarray, yd: np.ndarray) -> None:
-        """Add the piece's generalized forces (RHS) to ``out`` (the object's coordinates)."""
-        J, twist, bias = self.frame_kinematics(path, state)
-        v, w, bv, bw = twist[:3], twist[3:], bias[:3], bias[3:]
-        z, zd = y[self.z_index], yd[self.z_index]
-        r, rd, rb, th = self.particles(z, zd)
-        W = skew(w)
-        a = (bv + W @ v) + r @ (skew(bw) + W @ W).T + (2.0 * rd) @ W.T + rb
-        ma = self.m[:, None] * a
-        Qr = np.concatenate([ma.sum(axis=0), _moment(r, ma)])
-        out[path.index[: self.depth]] -= J.T @ Qr
-        out[self.z_index] -= self.transposed_map(th, ma) + self.stiffness @ z
+    # ---- Exudyn user functions -------------------------------------------------------------------
 
-    def add_mass(self, out: np.ndarray, path: Path, state: PathState, y: np.ndarray) -> None:
-        """Add the piece's mass matrix to ``out`` (the object's coordinates)."""
-        J = self.frame_kinematics(path, state)[0]
-        z = y[self.z_index]
-        r, _, _, th = self.particles(z, np.zeros_like(z))
-        R = self.jacobian_map(th)
-        m = self.m
-        S = m @ r
-        rx = np.zeros((len(m), 3, 3))
-        rx[:, 0, 1], rx[:, 0, 2], rx[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]
-        rx[:, 1, 0], rx[:, 2, 0], rx[:, 2, 1] = r[:, 2], -r[:, 1], r[:, 0]
-        Mrr = np.zeros((6, 6))
-        Mrr[:3, :3] = self.total_mass * np.eye(3)
-        Mrr[:3, 3:] = -skew(S)
-        Mrr[3:, :3] = skew(S)
-        Mrr[3:, 3:] = np.eye(3) * np.sum(m * np.sum(r * r, axis=1)) - np.einsum("p,pi,pj->ij", m, r, r)
-        Mrz = np.vstack([np.einsum("p,pik->ik", m, R), np.einsum("p,pij,pjk->ik", m, rx, R)])
-        pi, zi = path.index[: self.depth], self.z_index
-        out[np.ix_(pi, pi)] += J.T @ Mrr @ J
-        out[np.ix_(pi, zi)] += J.T @ Mrz
-        out[np.ix_(zi, pi)] += Mrz.T @ J
-        out[np.ix_(zi, zi)] += np.einsum("p,pik,pil->kl", m, R, R)
+    def frame_terms(self, y: np.ndarray, yd: np.ndarray) -> tuple:
+        """Per piece J, and the frame's accelerations as they act on a point r with velocity r' (frame axes):
+        alpha + gamma r + spin r'. The last result is kept: Exudyn's differences of the modal coordinates
+        leave the path's coordinates as they are."""
+        key = y[self.path.index].tobytes() + yd[self.path.index].tobytes()
+        if key != self._frames[0]:
+            state = self.path.evaluate(y, yd)
+            kin = [self.frame_kinematics(state, b) for b in self.bodies]
+            alpha, gamma, spin = [], [], []
+            for _, tw, bi in kin:
+                W = skew(tw[3:])
+                alpha.append(bi[:3] + W @ tw[:3])
+                gamma.append(skew(bi[3:]) + W @ W)
+                spin.append(2.0 * W)
+            f = self.frame_of
+            self._frames = (key, ([k[0] for k in kin], np.array(alpha)[f], np.array(gamma)[f], np.array(spin)[f]))
+        return self._frames[1]
 
-
-class BladeObject:
-    """The Exudyn user functions of one blade: its pieces (:class:`FlexBody`) on one :class:`Path`, ``n``
-    object coordinates."""
-
-    def __init__(self, path: Path, bodies: list[FlexBody], n: int):
-        self.path, self.bodies, self.n = path, bodies, n
+    def section_terms(self, z: np.ndarray, zd: np.ndarray) -> tuple:
+        """:meth:`sections` of z, z'; the last result is kept (differences of the trunk's and the hinges'
+        coordinates leave the pieces' coordinates as they are)."""
+        key = z.tobytes() + zd.tobytes()
+        if key != self._sections[0]:
+            self._sections = (key, self.sections(z, zd))
+        return self._sections[1]
 
     def force(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
         """Generalized forces on the object's coordinates (RHS)."""
         y, yd = np.asarray(y), np.asarray(yd)
-        state = self.path.evaluate(y, yd)
+        Js, alpha, gamma, spin = self.frame_terms(y, yd)
+        z, zd = y[self.z_index], yd[self.z_index]
+        c, cd, th, e, ed, eb = self.section_terms(z, zd)
+        ac = alpha + np.einsum("gij,gj->gi", gamma, c) + np.einsum("gij,gj->gi", spin, cd)
+        ae = np.einsum("gij,gkj->gki", gamma, e) + np.einsum("gij,gkj->gki", spin, ed) + eb
+        mac, mae = self.m[:, None] * ac, self.mu[..., None] * ae
+        forces = self.per_frame @ mac
+        moments = self.per_frame @ (_cross(c, mac) + _cross(e, mae).sum(axis=1))
         out = np.zeros(self.n)
-        for b in self.bodies:
-            b.add_force(out, self.path, state, y, yd)
+        for b, J, F, Mo in zip(self.bodies, Js, forces, moments):
+            out[self.path.index[: b.depth]] -= J.T @ np.concatenate([F, Mo])
+        Qz = self.N.T @ mac.ravel() + self.T.T @ self.offset_transpose(th, mae).ravel()
+        out[self.z_index] -= Qz + self.stiffness @ z
         return out
 
     def mass(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
         """Mass matrix on the object's coordinates."""
         y, yd = np.asarray(y), np.asarray(yd)
         state = self.path.evaluate(y, yd)
+        z = y[self.z_index]
+        c, _, th, e, _, _ = self.sections(z, np.zeros_like(z))
+        E = self.offset_jacobian(th)
         out = np.zeros((self.n, self.n))
-        for b in self.bodies:
-            b.add_mass(out, self.path, state, y)
+        zi = self.z_index
+        for b, sl in zip(self.bodies, self.slices):
+            J = self.frame_kinematics(state, b)[0]
+            m, mu, cs, es, Ns, Es = self.m[sl], self.mu[sl], c[sl], e[sl], self.translation[sl], E[sl]
+            inertia = (np.eye(3) * (np.sum(m * np.sum(cs * cs, axis=1)) + np.sum(mu * np.sum(es * es, axis=2)))
+                       - np.einsum("g,gi,gj->ij", m, cs, cs) - np.einsum("gk,gki,gkj->ij", mu, es, es))
+            Mrr = np.zeros((6, 6))
+            Mrr[:3, :3] = np.sum(m) * np.eye(3)
+            Mrr[:3, 3:] = -skew(m @ cs)
+            Mrr[3:, :3] = skew(m @ cs)
+            Mrr[3:, 3:] = inertia
+            cx = np.array([skew(v) for v in cs])
+            ex = np.array([[skew(v) for v in eg] for eg in es])
+            Mrz = np.vstack([np.einsum("g,gin->in", m, Ns),
+                             np.einsum("g,gij,gjn->in", m, cx, Ns) + np.einsum("gk,gkij,gkjn->in", mu, ex, Es)])
+            pi = self.path.index[: b.depth]
+            out[np.ix_(pi, pi)] += J.T @ Mrr @ J
+            out[np.ix_(pi, zi)] += J.T @ Mrz
+            out[np.ix_(zi, pi)] += Mrz.T @ J
+        out[np.ix_(zi, zi)] += (np.einsum("g,gia,gib->ab", self.m, self.translation, self.translation)
+                                + np.einsum("gk,gkia,gkib->ab", self.mu, E, E))
         return out

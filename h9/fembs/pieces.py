@@ -31,12 +31,13 @@ are exact; the outermost piece keeps ``n_modes`` modes.
 
 Inertia is carried by *particles*, so that the flexible body's equations (:mod:`h9.fembs.body`) are
 those of point masses moving with a floating frame: at each of GAUSS_POINTS Gauss points of every
-element a point on the beam axis with the section's mass (minus the pair masses), and pairs of
-points at +-PAIR_OFFSET_M along two principal axes of the section's rotary inertia J that reproduce
-J exactly (the third pair has no mass for a plane section). A pair point moves with the section's
-small rotation theta as Lambda(theta) d, Lambda = I + [theta]x + [theta]x^2 / 2 (the exponential map
-to second order, what the FE element's spin forms are built on). The quadrature is exact for the
-element's polynomials, so the particles' kinetic energy is the FE element's consistent one.
+element a point on the beam axis with the section's mass and three offsets d_k along the principal
+axes of the section's rotary inertia J (a pair of points at +-d_k, each offset carrying the pair's
+mass; the masses reproduce J exactly, the radial one is zero for a plane section). An offset turns
+with the section's small rotation theta as Lambda(theta) d, Lambda = I + [theta]x + [theta]x^2 / 2
+(the exponential map to second order, what the FE element's spin forms are built on). The quadrature
+is exact for the element's polynomials, so the particles' kinetic energy is the FE element's
+consistent one.
 """
 
 from __future__ import annotations
@@ -56,8 +57,8 @@ from h9.structure.sections import centrifugal_tension, section_at
 GAUSS_POINTS = 4
 """Gauss points per element for the particles: exact to degree 7 (the products of the element's cubic
 shape functions are of degree 6)."""
-PAIR_OFFSET_M = 1.0
-"""Distance (m) of the rotary-inertia point pairs from the beam axis (any value gives the same inertia)."""
+OFFSET_M = 1.0
+"""Length (m) of the rotary-inertia offsets (any value gives the same inertia)."""
 TIP_NAMES = ("u", "v", "w", "rx", "ry", "rz")
 """The outboard-interface coordinates of a hinge piece, in the FE node order (ry = -w', rz = v')."""
 NODE_FAMILIES = ("S", "L", "F", "T", "F", "L")
@@ -71,20 +72,28 @@ norm alone moved the first frequencies by 2e-5)."""
 
 @dataclass(frozen=True)
 class Particles:
-    """Point masses of a piece; positions relative to the piece's inboard node, blade axes."""
+    """The Gauss points of a piece; positions relative to its inboard node, blade axes."""
 
     mass: np.ndarray
-    """(P,) kg; centre points may be negative (the section mass minus its pairs')"""
+    """(G,) kg, the section's mass per Gauss weight"""
     position: np.ndarray
-    """(P, 3) m, undeformed"""
-    linear: np.ndarray
-    """(P, 3, n) displacement per unit coordinate, to first order"""
-    pair: np.ndarray
-    """indices of the pair points (the ones that move with the section rotation)"""
-    offset: np.ndarray
-    """(pairs, 3) their offsets d from the beam axis"""
+    """(G, 3) m, on the beam axis, undeformed"""
+    translation: np.ndarray
+    """(G, 3, n) displacement of the axis point per unit coordinate"""
     rotation: np.ndarray
-    """(pairs, 3, n) section rotation theta per unit coordinate at their Gauss point"""
+    """(G, 3, n) section rotation theta per unit coordinate"""
+    offset: np.ndarray
+    """(G, 3, 3) the offsets d_k (rows k) along the principal axes of the section's rotary inertia"""
+    offset_mass: np.ndarray
+    """(G, 3) kg: J = sum_k offset_mass_k (|d_k|^2 I - d_k d_k^T) per Gauss weight"""
+
+    def mass_matrix(self) -> np.ndarray:
+        """The consistent mass matrix on the piece's coordinates (to first order: d_k x theta)."""
+        M = np.einsum("g,gik,gil->kl", self.mass, self.translation, self.translation)
+        for k in range(3):
+            E = np.einsum("gij,gjn->gin", -np.array([skew(d) for d in self.offset[:, k]]), self.rotation)
+            M += np.einsum("g,gik,gil->kl", self.offset_mass[:, k], E, E)
+        return M
 
 
 @dataclass(frozen=True)
@@ -182,37 +191,22 @@ def family_parts(phi: np.ndarray, M: np.ndarray, K: np.ndarray, dof_families: np
 
 def _particles(blade: BladeConfig, pitch_deg: float, nodes: np.ndarray, basis: np.ndarray) -> Particles:
     gx, gw = np.polynomial.legendre.leggauss(GAUSS_POINTS)
-    mass, pos, lin, pair, off, rot = [], [], [], [], [], []
+    mass, pos, trans, rot, off, off_mass = [], [], [], [], [], []
     for e, (a, b) in enumerate(zip(nodes[:-1], nodes[1:])):
         h = b - a
         sec = section_at(blade, pitch_deg, 0.5 * (a + b))
-        J = section_inertia_tensor(sec)
-        moments, axes = np.linalg.eigh(J)
-        pair_mass = (np.sum(moments) - 2.0 * moments) / (4.0 * PAIR_OFFSET_M**2)  # per length, per point
+        moments, axes = np.linalg.eigh(section_inertia_tensor(sec))
+        pair_mass = (np.sum(moments) - 2.0 * moments) / (2.0 * OFFSET_M**2)  # per length, of both points
         B = basis[6 * e: 6 * e + 12]
         for xi_g, w_g in zip(0.5 * (gx + 1.0), 0.5 * gw * h):
             r = _shape_rows(h, xi_g)
-            N = np.vstack([r["u"], r["v"], r["w"]]) @ B
-            theta = np.vstack([r["phi"], -r["dw"], r["dv"]]) @ B
-            x = np.array([a + xi_g * h - nodes[0], 0.0, 0.0])
-            m_pairs = 0.0
-            for k in range(3):
-                if pair_mass[k] <= 1e-14 * np.sum(moments):
-                    continue
-                for sign in (1.0, -1.0):
-                    d = sign * PAIR_OFFSET_M * axes[:, k]
-                    pair.append(len(mass))
-                    mass.append(w_g * pair_mass[k])
-                    pos.append(x + d)
-                    lin.append(N - skew(d) @ theta)
-                    off.append(d)
-                    rot.append(theta)
-                m_pairs += 2.0 * w_g * pair_mass[k]
-            mass.append(w_g * sec.rhoA - m_pairs)
-            pos.append(x)
-            lin.append(N)
-    return Particles(np.array(mass), np.array(pos), np.array(lin), np.array(pair, dtype=int),
-                     np.array(off).reshape(-1, 3), np.array(rot).reshape(-1, 3, basis.shape[1]))
+            mass.append(w_g * sec.rhoA)
+            pos.append([a + xi_g * h - nodes[0], 0.0, 0.0])
+            trans.append(np.vstack([r["u"], r["v"], r["w"]]) @ B)
+            rot.append(np.vstack([r["phi"], -r["dw"], r["dv"]]) @ B)
+            off.append(OFFSET_M * axes.T)
+            off_mass.append(w_g * np.where(pair_mass > 1e-14 * np.sum(moments), pair_mass, 0.0))
+    return Particles(*(np.array(v) for v in (mass, pos, trans, rot, off, off_mass)))
 
 
 @lru_cache(maxsize=16)
