@@ -95,6 +95,16 @@ def test_stiff_hinged_blade_is_the_rotating_rigid_pendulum():
         assert f[1e4] == pytest.approx([lag, flap], rel=1e-5)  # the elastic correction, 3e-6
         assert (10 * f[1e4] - f[1e3]) / 9 == pytest.approx([lag, flap], rel=2e-7)
 
+    # a lag damper c on the hinge: I z'' + c z' + k z = 0 with I = J_zz + m c^2, k = Omega^2 m e c
+    m, c, J = rigid(b.lag_hinge_m)
+    inertia, k, damper = J[2] + m * c**2, omega**2 * m * b.lag_hinge_m * c, 5000.0
+    lam = (-damper + 1j * math.sqrt(4 * inertia * k - damper**2)) / (2 * inertia)
+    cfg = base.replace(**{"blade.lag_damper_nms_rad": damper, "blade.youngs_modulus_pa": 1e4 * b.youngs_modulus_pa,
+                          "blade.shear_modulus_pa": 1e4 * b.shear_modulus_pa})
+    md = solve(linear_system(cfg, 6.0, "fembs"))
+    assert md.labels[0] == "1.L"
+    assert md.eigenvalues[0] == pytest.approx(lam, rel=1e-5)
+
 
 @pytest.mark.parametrize("table", [3, 4, 5])
 def test_forty_modes_match_fem_to_half_a_permille_up_to_100_hz(table):
@@ -122,6 +132,16 @@ def test_without_geometric_stiffening_the_rotating_clamped_blade_softens():
     assert first_flap(md) == pytest.approx(first_flap(rest), rel=0.01)
     assert first_flap(stiffened) > 9 * first_flap(md)
     assert np.any((md.eigenvalues.imag == 0) & (md.eigenvalues.real > 1.0))
+
+
+def test_equal_per_blade_values_give_the_scalar_result():
+    over = {"rotor.n_blades": 2, "blade.n_modes": 20}
+    scalar = linear_system(config.load("blade_articulated", over), 6.0, "fembs")
+    listed = linear_system(config.load("blade_articulated", {**over, "blade.density_kg_m3": [2796.0, 2796.0]}),
+                           6.0, "fembs")
+    for name in ("M", "D", "K"):
+        assert np.array_equal(getattr(scalar, name), getattr(listed, name))
+    assert scalar.meta["identical_blades"] and listed.meta["identical_blades"]
 
 
 def test_turned_blade_gives_the_same_eigenvalues():
