@@ -112,7 +112,8 @@ def _add_model_options(p: argparse.ArgumentParser) -> None:
 
 def _add_method_analysis(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
-                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+                   help="model side: fem (numpy, default), mbs (Exudyn, rigid-segment blades) or fembs (Exudyn, "
+                        "modally reduced flexible blades)")
     p.add_argument("--analysis", choices=ANALYSES, default=DEFAULTS["analysis"],
                    help="frozen (the paper's, default), mbc (multiblade coordinates) or floquet")
 
@@ -443,7 +444,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("compare", help="h9 beside one of the paper's tables (differences in %%, summary)")
     p.add_argument("table", choices=[f"table{n}" for n in TABLES])
     p.add_argument("--method", choices=METHODS, default=DEFAULTS["method"],
-                   help="model side: fem (numpy, default) or mbs (Exudyn)")
+                   help="model side: fem (numpy, default), mbs (Exudyn, rigid-segment blades) or fembs (Exudyn, "
+                        "modally reduced flexible blades)")
     p.add_argument("--analysis", choices=ANALYSES, default="frozen",
                    help="frozen only (the default): the paper's tables are frozen-time results")
     p.add_argument("--format", choices=("markdown", "csv"), default="markdown", help="output (default markdown)")

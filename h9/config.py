@@ -126,7 +126,8 @@ class BladeConfig:
         "mass (GYRBLAD's and the FEM side's discretisation, frequencies (beta h)^2/24 high) or the "
         "converged beam",
     )
-    n_modes: int = _positive(20, doc="FEMBS side: modes of each blade's modally reduced flexible body")
+    n_modes: int = _positive(40, doc="FEMBS side: modes of each blade's modally reduced flexible body (40: "
+                             "within 0.05 % of the FE blade up to 100 Hz, results/fembs/convergence.md)")
     geometric_stiffening: bool = _any(True, doc="FEMBS side: the centrifugal geometric stiffness on the modes")
     lag_damper_nms_rad: float = _nonneg(0.0, doc="linear viscous damper about the lag hinge axis (N m s/rad)")
     structural_damping_ratio: float = _nonneg(
