@@ -2,13 +2,15 @@
 
 A mode shape is drawn from the blade displacements in hub axes (x radial, y in-plane, z along the
 rotor axis) turned to each blade's azimuth: the finite-element nodes ``b{k}.n{i}.u|v|w`` or the
-Exudyn chain's segment tips ``b{k}.s{i}.u|v|w``. For the helicopter add the fuselage's rigid motion
-``fus.x|y|z|rx|ry|rz`` (small translations, m, of a reference point and small rotations, rad, about
-reference axes: the hub point and the basic axes on the FEM side, the total CG and the principal
-axes on the Exudyn side, as ``meta["rigid_body_point_m"]``, ``meta["rigid_body_axes"]`` say) and the
-suspension ``susp.u|v|w|alpha|beta|gamma`` (translation, tilt and drive-train twist of the shaft's
-lower end, 2 m below the hub, relative to the fuselage). The blades move and turn with the hub. Units
-m. The fuselage is a stylised ellipsoid with a tail boom; only its rigid motion is meaningful.
+Exudyn chain's segment tips ``b{k}.s{i}.u|v|w``; a modally reduced system (FEMBS) carries the map from
+its coordinates to its FE nodes' displacements in ``meta["node_dofs"]`` and ``meta["node_basis"]``
+(:func:`coordinates`). For the helicopter add the fuselage's rigid motion ``fus.x|y|z|rx|ry|rz``
+(small translations, m, of a reference point and small rotations, rad, about reference axes: the hub
+point and the basic axes on the FEM side, the total CG and the principal axes on the Exudyn side, as
+``meta["rigid_body_point_m"]``, ``meta["rigid_body_axes"]`` say) and the suspension
+``susp.u|v|w|alpha|beta|gamma`` (translation, tilt and drive-train twist of the shaft's lower end, 2 m
+below the hub, relative to the fuselage). The blades move and turn with the hub. Units m. The fuselage
+is a stylised ellipsoid with a tail boom; only its rigid motion is meaningful.
 """
 
 from __future__ import annotations
@@ -43,42 +45,54 @@ def _rz(psi: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _dof(system: LinearSystem, x: np.ndarray, label: str) -> float:
-    return float(x[system.dof_labels.index(label)]) if label in system.dof_labels else 0.0
+def coordinates(system: LinearSystem, x: np.ndarray) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
+    """Labels, radii (m) and values of the coordinates a picture is drawn from: the system's own ``x`` and,
+    for a modally reduced system (``meta["node_basis"]``, e.g. FEMBS), its FE nodes' displacements
+    ``meta["node_basis"] @ x`` labelled by ``meta["node_dofs"]``."""
+    if "node_basis" not in system.meta:
+        return system.dof_labels, system.dof_position_m, x
+    nodes = system.meta["node_dofs"]
+    return (system.dof_labels + nodes.labels, np.concatenate([system.dof_position_m, nodes.position_m]),
+            np.concatenate([x, system.meta["node_basis"] @ x]))
+
+
+def _dof(labels: tuple[str, ...], x: np.ndarray, label: str) -> float:
+    return float(x[labels.index(label)]) if label in labels else 0.0
 
 
 def displacement_scale(system: LinearSystem, shape: np.ndarray, size_m: float) -> float:
     """Factor that makes the largest translational node displacement ``size_m``."""
-    idx = [i for i, lab in enumerate(system.dof_labels) if NODE.match(lab) or lab in
+    labels, _, values = coordinates(system, shape)
+    idx = [i for i, lab in enumerate(labels) if NODE.match(lab) or lab in
            ("fus.x", "fus.y", "fus.z", "susp.u", "susp.v", "susp.w")]
-    peak = float(np.max(np.abs(shape[idx]))) if idx else 0.0
+    peak = float(np.max(np.abs(values[idx]))) if idx else 0.0
     return size_m / peak if peak > 0 else 0.0
 
 
 def drawable(system: LinearSystem) -> bool:
     """Whether ``system`` has the blade node displacements a mode-shape picture is drawn from."""
-    return any(NODE.match(lab) for lab in system.dof_labels)
+    return any(NODE.match(lab) for lab in coordinates(system, np.zeros(system.n_dof))[0])
 
 
 def deformed(system: LinearSystem, shape: np.ndarray, phase: float, scale: float) -> Shape:
     """Positions at vibration phase ``phase`` (rad) of the complex ``shape`` times ``scale``."""
-    nodes = [(m, i) for i, m in enumerate(system.dof_labels) if NODE.match(m)]
+    labels, radii, x = coordinates(system, scale * np.real(shape * np.exp(1j * phase)))
+    nodes = [(m, i) for i, m in enumerate(labels) if NODE.match(m)]
     if not nodes:
         raise ValueError("mode-shape drawing needs blade displacements b{k}.n{i}.u|v|w or b{k}.s{i}.u|v|w")
-    x = scale * np.real(shape * np.exp(1j * phase))
     per_blade: dict[int, dict[int, np.ndarray]] = {}
     for label, i in nodes:
         b, n, comp = NODE.match(label).groups()  # type: ignore[union-attr]
         node = per_blade.setdefault(int(b) - 1, {}).setdefault(int(n), np.zeros(4))
-        node[0] = system.dof_position_m[i]
+        node[0] = radii[i]
         node[1 + "uvw".index(comp)] = x[i]
     point = np.asarray(system.meta.get("rigid_body_point_m", np.zeros(3)), float)
     axes = np.asarray(system.meta.get("rigid_body_axes", np.eye(3)), float)
-    r_fus = axes @ np.array([_dof(system, x, f"fus.r{c}") for c in "xyz"])
-    t_fus = np.array([_dof(system, x, f"fus.{c}") for c in "xyz"]) - np.cross(r_fus, point)  # at the origin
-    tilt = np.array([_dof(system, x, f"susp.{c}") for c in ("alpha", "beta", "gamma")])
+    r_fus = axes @ np.array([_dof(labels, x, f"fus.r{c}") for c in "xyz"])
+    t_fus = np.array([_dof(labels, x, f"fus.{c}") for c in "xyz"]) - np.cross(r_fus, point)  # at the origin
+    tilt = np.array([_dof(labels, x, f"susp.{c}") for c in ("alpha", "beta", "gamma")])
     shaft = -np.asarray(system.meta.get("suspension_point_m", (0.0, 0.0, -2.0)), float)
-    hub = t_fus + np.array([_dof(system, x, f"susp.{c}") for c in "uvw"]) + np.cross(tilt, shaft)
+    hub = t_fus + np.array([_dof(labels, x, f"susp.{c}") for c in "uvw"]) + np.cross(tilt, shaft)
     turn = r_fus + tilt  # small rotation of the hub frame
     blades = []
     for b in sorted(per_blade):

@@ -160,19 +160,73 @@ def test_reference_state_is_an_equilibrium_and_dofs_are_labelled():
     assert np.all(np.isnan(s.dof_position_m[modal]))
 
 
+def mac(a, b):
+    """Modal assurance criterion of two (complex) vectors."""
+    return abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real)
+
+
+def node_shapes(fem_system, fem_modes, fembs_system, fembs_modes):
+    """The FE nodes' displacements b{k}.n{i}.* of both sides' mode shapes (FEMBS: meta["node_basis"] @ y)."""
+    labels = fembs_system.meta["node_dofs"].labels
+    rows = [fem_system.index(lab) for lab in labels]
+    return fem_modes.shapes[rows], fembs_system.meta["node_basis"] @ fembs_modes.shapes
+
+
+def test_blade_mode_shapes_expanded_to_the_fe_nodes_are_the_fem_ones():
+    """The FEMBS coordinates expanded to the FE nodes (meta["node_basis"]) give the FEM side's mode shapes:
+    the articulated blade at 6 Hz, the 12 lowest modes (1.8 ... 104 Hz), MAC > 0.999 (measured 1 - 2e-7)."""
+    cfg = config.load("blade_articulated")
+    fem, fembs = linear_system(cfg, 6.0, "fem"), linear_system(cfg, 6.0, "fembs")
+    assert fembs.meta["node_dofs"].labels == fem.dof_labels[:6 * cfg.blade.n_elements]
+    fem_modes, fembs_modes = solve(fem, 12), solve(fembs, 12)
+    assert fembs_modes.labels == fem_modes.labels
+    a, b = node_shapes(fem, fem_modes, fembs, fembs_modes)
+    assert min(mac(a[:, k], b[:, k]) for k in range(12)) > 0.999
+
+
+def test_fembs_mode_shape_is_drawn_like_the_fem_one(tmp_path, capsys):
+    """``h9 mode-shape --method fembs`` draws (exit 0, PNG/GIF/GLB); the picture's blade (tip path over a
+    vibration cycle, scaled to a 0.5 m peak) is the FEM side's within 1 mm for 1.F, 2.F, 2.L at 6 Hz."""
+    from h9 import geometry
+    from h9.cli import main
+
+    cfg = config.load("blade_articulated")
+    systems = {m: linear_system(cfg, 6.0, m) for m in ("fem", "fembs")}
+    assert geometry.drawable(systems["fembs"])
+    for k in (1, 2, 3):
+        tips = []
+        for s in systems.values():
+            shape = solve(s, 10).shapes[:, k]
+            scale = geometry.displacement_scale(s, shape, 0.5)
+            rest = geometry.deformed(s, shape, 0.0, 0.0).blades[0]
+            assert rest[-1, 0] == pytest.approx(cfg.blade.length_m) and np.all(rest[:, 1:] == 0.0)
+            path = np.array([geometry.deformed(s, shape, p, scale).blades[0][-1] - rest[-1] for p in (0.0, -np.pi / 2)])
+            tips.append(path * np.sign(path.flat[np.argmax(np.abs(path))]))
+        np.testing.assert_allclose(tips[1], tips[0], atol=1e-3)
+    code = main(["mode-shape", "blade_articulated", "--mode", "2", "--speed", "6", "--method", "fembs",
+                 "--frames", "2", "--out", str(tmp_path)])
+    assert code == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mode_2.gif", "mode_2.glb", "mode_2.png"]
+
+
 @pytest.fixture(scope="module")
 def h9_systems():
     cfg = config.load("h9", {"blade.n_modes": MODES})
     return cfg, {m: linear_system(cfg, 6.0, m) for m in ("fem", "fembs")}
 
 
-@pytest.mark.parametrize("analysis", ["frozen", "mbc"])
-def test_h9_fembs_is_fem_at_6_hz(h9_systems, analysis):
-    """The free H9 at 6 Hz: FEMBS = FEM within 0.05 % for every mode from 1 to 60 Hz, with the same labels."""
+@pytest.fixture(scope="module")
+def h9_modes(h9_systems):
     from h9.analysis import analyse
 
     _, systems = h9_systems
-    fem, fembs = (analyse(systems[m], analysis, n_modes=70) for m in ("fem", "fembs"))
+    return {a: tuple(analyse(systems[m], a, n_modes=70) for m in ("fem", "fembs")) for a in ("frozen", "mbc")}
+
+
+@pytest.mark.parametrize("analysis", ["frozen", "mbc"])
+def test_h9_fembs_is_fem_at_6_hz(h9_modes, analysis):
+    """The free H9 at 6 Hz: FEMBS = FEM within 0.05 % for every mode from 1 to 60 Hz, with the same labels."""
+    fem, fembs = h9_modes[analysis]
     band = (fem.frequency_hz >= 1.0) & (fem.frequency_hz <= 60.0)
     assert band.sum() > 40
     assert fembs.labels[: len(band)] == fem.labels
@@ -184,3 +238,19 @@ def test_h9_rotor_turned_by_a_blade_spacing_has_the_same_eigenvalues(h9_systems)
     turned = linear_system(cfg.replace(**{"rotor.azimuth_deg": 36.0}), 6.0, "fembs")
     f0, f36 = (solve(s, 60).frequency_hz for s in (systems["fembs"], turned))
     assert f36 == pytest.approx(f0, rel=1e-7, abs=1e-6)
+
+
+def test_h9_mode_shapes_on_the_fe_nodes_are_the_fem_ones(h9_systems, h9_modes):
+    """The H9 at 6 Hz, MBC: every mode from 1 to 60 Hz without a neighbour within 0.1 % has the FEM side's
+    shape on the blades' FE nodes, MAC > 0.999 (measured 1 - 7e-6). (The fuselage coordinates are not
+    compared: FEM's turn about the hub point and basic axes, the Exudyn sides' about the CG and principal
+    axes.)"""
+    _, systems = h9_systems
+    fem, fembs = h9_modes["mbc"]
+    a, b = node_shapes(systems["fem"], fem, systems["fembs"], fembs)
+    f = fem.frequency_hz
+    gap = np.array([np.min(np.abs(np.delete(f, k) - f[k])) / f[k] for k in range(len(f))])
+    check = np.flatnonzero((f >= 1.0) & (f <= 60.0) & (gap > 1e-3))
+    assert len(check) > 30
+    assert fembs.labels[: len(f)] == fem.labels
+    assert min(mac(a[:, k], b[:, k]) for k in check) > 0.999

@@ -32,6 +32,8 @@ motion of the blade's joints inboard), as the FE's nodal DOFs do. In the frame-r
 integrates, a nearly complete set of clamped modes reproduces the joints' rigid field to a small
 residual mass near the interface: M had a condition number of 3.5e9 on the articulated blade at 40
 modes (FEM 1e4), enough for the eigen-solution's zero-mode cluster to mix at 0 Hz; hub-relative 1e5.
+``meta["node_dofs"]`` and ``meta["node_basis"]`` expand the coordinates to the FE nodes
+(:func:`node_expansion`, for the mode-shape pictures).
 """
 
 from __future__ import annotations
@@ -44,6 +46,7 @@ import numpy as np
 
 from h9.config import ConfigError, ModelConfig
 from h9.fembs.body import BladeObject, FlexBody, tree_path
+from h9.fembs.pieces import NODE_FAMILIES, TIP_NAMES
 from h9.fembs.rotor import Placement, add_blades
 from h9.linear import Dofs, LinearSystem
 from h9.mbs.helicopter import helicopter_joints
@@ -261,6 +264,30 @@ def tension_correction(cfg: ModelConfig, omega: float, placements: list[Placemen
     return dK
 
 
+def node_expansion(placements: list[Placement], joints: list[Joint], T: np.ndarray, free: np.ndarray
+                   ) -> tuple[Dofs, np.ndarray]:
+    """The FE nodes' DOFs and the map B (node DOFs x exported coordinates) with x_nodes = B y: every blade's
+    mesh nodes but the root, ``b{k}.n{i}.u|v|w|rx|ry|rz`` as on the FEM side (blade axes, displacements
+    relative to the hub; at a hinge the inboard copy's rotation), from each piece's first-order map and
+    the hub-relative transform ``T`` (all coordinates, y_all = T y, the exported ones ``free``)."""
+    rows, labels, families, blade, blade_dof, position = [], [], [], [], [], []
+    count: dict[int, int] = {}
+    for p, modal in zip(placements, modal_coordinates(placements, len(joints))):
+        columns = blade_coordinates(p, joints, modal)
+        B = first_order_map(p, joints, columns) @ T[np.ix_(columns, free)]
+        rows.append(B[6:])  # the inboard node is the previous piece's outboard one (or the clamped root)
+        for x in p.piece.nodes[1:]:
+            count[p.blade] = count.get(p.blade, 0) + 1
+            for c, name in enumerate(TIP_NAMES):
+                labels.append(f"b{p.blade + 1}.n{count[p.blade]}.{name}")
+                families.append(NODE_FAMILIES[c])
+                blade.append(p.blade)
+                blade_dof.append(6 * (count[p.blade] - 1) + c)
+                position.append(float(x))
+    dofs = Dofs(tuple(labels), tuple(families), np.array(blade), np.array(blade_dof), np.array(position))
+    return dofs, np.vstack(rows)
+
+
 def dof_table(joints: list[Joint], placements: list[Placement]) -> Dofs:
     """The DOF table of the free coordinates: free tree joints, then the modal coordinates."""
     free = [j for j in joints if not j.driven]
@@ -294,7 +321,8 @@ def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     M, D, K = jacobians(cfg, omega, tree, placements, trunk)
     K = K + tension_correction(cfg, omega, placements, joints, tree.n)
     free = np.concatenate([[not j.driven for j in joints], np.ones(tree.n - n_tree, dtype=bool)])
-    T = hub_relative(placements, joints, tree.n)[np.ix_(free, free)]
+    T_all = hub_relative(placements, joints, tree.n)
+    T = T_all[np.ix_(free, free)]
     sel = np.ix_(free, free)
     M, D, K = (T.T @ A[sel] @ T for A in (M, D, K))
     if cfg.kind == "blade":  # conservative gyroscopic: round-off of the Jacobians off (docs/fembs.md)
@@ -306,6 +334,7 @@ def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
             "n_modal": int(placements[-1].piece.n_modal),
             "geometric_stiffening": cfg.blade.geometric_stiffening, "identical_blades": cfg.identical_blades,
             "equilibrium_residual": residual}
+    meta["node_dofs"], meta["node_basis"] = node_expansion(placements, joints, T_all, free)
     rotation = next((j for j in joints if j.label == "fus.rx"), None)
     if rotation is not None:  # as on the MBS side: fus.x|y|z move the total CG, fus.rx|ry|rz turn about the axes
         meta["rigid_body_point_m"] = rotation.position
