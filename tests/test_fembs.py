@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from h9 import config
+from h9.analysis import analyse
 from h9.build import linear_system
+from h9.fembs.assembly import flap_reference
 from h9.fembs.pieces import blade_pieces
 from h9.modes import solve
 from h9.reference.paper import TABLES
@@ -134,14 +136,31 @@ def test_without_geometric_stiffening_the_rotating_clamped_blade_softens():
     assert np.any((md.eigenvalues.imag == 0) & (md.eigenvalues.real > 1.0))
 
 
-def test_equal_per_blade_values_give_the_scalar_result():
+@pytest.mark.parametrize("key, value", [("blade.density_kg_m3", 2796.0), ("blade.structural_damping_ratio", 0.01)])
+def test_equal_per_blade_values_give_the_scalar_result(key, value):
     over = {"rotor.n_blades": 2, "blade.n_modes": 20}
-    scalar = linear_system(config.load("blade_articulated", over), 6.0, "fembs")
-    listed = linear_system(config.load("blade_articulated", {**over, "blade.density_kg_m3": [2796.0, 2796.0]}),
-                           6.0, "fembs")
+    scalar = linear_system(config.load("blade_articulated", {**over, key: value}), 6.0, "fembs")
+    listed = linear_system(config.load("blade_articulated", {**over, key: [value, value]}), 6.0, "fembs")
     for name in ("M", "D", "K"):
         assert np.array_equal(getattr(scalar, name), getattr(listed, name))
     assert scalar.meta["identical_blades"] and listed.meta["identical_blades"]
+
+
+def test_a_structurally_damped_blade_damps_only_its_own_coordinates():
+    """Two blades on a fixed hub, structural damping [0.01, 0]: blade 1's block of D is that of the rotor
+    damped throughout, blade 2's that of the undamped rotor (round-off of the Jacobians: 1e-10 of the
+    largest entry)."""
+    over = {"rotor.n_blades": 2, "blade.n_modes": 20}
+    systems = {z: linear_system(config.load("blade_articulated", {**over, "blade.structural_damping_ratio": z}),
+                                6.0, "fembs") for z in (0.01, 0.0)}
+    mixed = linear_system(config.load("blade_articulated", {**over, "blade.structural_damping_ratio": [0.01, 0.0]}),
+                          6.0, "fembs")
+    blade = np.asarray(mixed.blade_index)
+    for k, z in enumerate((0.01, 0.0)):
+        block = np.ix_(blade == k, blade == k)
+        D = systems[z].D
+        assert np.max(np.abs(mixed.D[block] - D[block])) < 1e-10 * np.max(np.abs(D))
+    assert np.all(mixed.D[np.ix_(blade == 0, blade == 1)] == 0.0)
 
 
 def test_turned_blade_gives_the_same_eigenvalues():
@@ -217,8 +236,6 @@ def h9_systems():
 
 @pytest.fixture(scope="module")
 def h9_modes(h9_systems):
-    from h9.analysis import analyse
-
     _, systems = h9_systems
     return {a: tuple(analyse(systems[m], a, n_modes=70) for m in ("fem", "fembs")) for a in ("frozen", "mbc")}
 
@@ -254,3 +271,85 @@ def test_h9_mode_shapes_on_the_fe_nodes_are_the_fem_ones(h9_systems, h9_modes):
     assert len(check) > 30
     assert fembs.labels[: len(f)] == fem.labels
     assert min(mac(a[:, k], b[:, k]) for k in check) > 0.999
+
+
+# ---- structural damping (docs/damping.md) -------------------------------------------------------------
+
+@pytest.mark.parametrize("model", ["blade_articulated", "h9"])
+def test_flap_reference_is_the_models_own_and_the_fe_blades(model):
+    """omega_ref is the first elastic flap mode of the undamped FEMBS blade's own linearization at rest
+    (1e-6; measured 7e-12), and that of the full FE blade of the FEM side (its modes reduced to 40: 1e-8,
+    measured 2e-11)."""
+    from h9.structure.blade import blade_matrices, reference_flap_rad_s
+
+    cfg = config.load(model)
+    omega_ref = flap_reference(cfg.blade, cfg.rotor)
+    if cfg.kind == "blade":
+        md = solve(linear_system(cfg, 0.0, "fembs"))
+        first_flap = next(i for i, f in enumerate(md.frequency_hz) if f > 1e-3 and md.labels[i].endswith("F"))
+        assert 2 * math.pi * md.frequency_hz[first_flap] == pytest.approx(omega_ref, rel=1e-6)
+    fe = blade_matrices(cfg.blade, cfg.rotor.pitch_deg, cfg.rotor.delta3_deg)
+    assert reference_flap_rad_s(fe.M, fe.K0, fe.dofs.families) == pytest.approx(omega_ref, rel=1e-8)
+
+
+def test_structural_damping_on_its_reference_mode_and_above():
+    """At Omega = 0 the modal body's damping is beta K0, i.e. D = beta K: every oscillating mode has
+    zeta_k = zeta |lambda_k| / omega_ref, the reference mode (the lowest oscillating one, flap) exactly zeta
+    (1e-7; measured 6e-9), and the overdamped ones leave real eigenvalues at or below -1 / beta, half of
+    them (the creep modes) in [-2 / beta, -1 / beta]."""
+    zeta = 0.02
+    cfg = config.load("blade_articulated", {"blade.structural_damping_ratio": zeta})
+    modes = analyse(linear_system(cfg, 0.0, "fembs"), "frozen")
+    lam = modes.eigenvalues
+    oscillating = np.flatnonzero(np.abs(lam.imag) > 0)
+    ref = oscillating[0]
+    assert modes.labels[ref].endswith("F")
+    omega_ref = flap_reference(cfg.blade, cfg.rotor)
+    assert abs(lam[ref]) == pytest.approx(omega_ref, rel=1e-7)
+    assert -lam[ref].real / abs(lam[ref]) == pytest.approx(zeta, rel=1e-7)
+    higher = oscillating[1:]
+    assert len(higher) >= 10
+    np.testing.assert_allclose(-lam[higher].real / np.abs(lam[higher]), zeta * np.abs(lam[higher]) / omega_ref,
+                               rtol=1e-6)
+    beta = 2.0 * zeta / omega_ref
+    creep = lam[(lam.imag == 0) & (lam != 0)].real
+    assert len(creep) > 50 and np.all(creep <= -(1.0 - 1e-6) / beta)
+    slow = creep[creep > -2.0 / beta]
+    assert len(slow) > 50 and np.all(slow >= -2.0 / beta)
+
+
+DAMPED = {"blade.lag_damper_nms_rad": 2000.0, "blade.structural_damping_ratio": 0.01,
+          "suspension.damping_ratio": 0.02}
+"""Every damper at once, as tests/test_cross_fem_mbs.py: each side damps inside its own model."""
+
+
+def _damped_band(modes):
+    """Frequencies and damping ratios of the modes from 1 to 60 Hz with |lambda| below 2 pi 60 rad/s,
+    sorted by frequency, then damping. The FEM H9 (over 600 DOFs) is solved for the 70 eigenvalues nearest
+    -0.5 rad/s, the FEMBS H9 densely: its list also holds the overdamped modes of the structural damping
+    (real eigenvalues from -1 / beta down to -beta omega_k^2, -1.8e9 rad/s, whose round-off-split pairs
+    show up at a few Hz with zeta = 1 - 1e-16; in MBC the rotor-shifted ones, |lambda| > 900 rad/s)."""
+    f, z = modes.frequency_hz, modes.damping_ratio
+    keep = (f > 1.0) & (f < 60.0) & (np.abs(modes.eigenvalues) < 2 * np.pi * 60.0)
+    order = np.lexsort((z[keep], np.round(f[keep], 6)))
+    return f[keep][order], z[keep][order]
+
+
+@pytest.fixture(scope="module")
+def damped_h9():
+    cfg = config.load("h9", DAMPED)
+    return {m: linear_system(cfg, 6.0, m) for m in ("fem", "fembs")}
+
+
+@pytest.mark.parametrize("analysis", ["frozen", "mbc"])
+def test_damped_h9_fembs_is_fem_at_6_hz(damped_h9, analysis):
+    """The H9 at 6 Hz with lag dampers 2000 N m s/rad, structural damping 1 % and suspension dampers 2 %:
+    FEMBS = FEM within 5e-4 in frequency and 0.002 in damping ratio from 1 to 60 Hz (measured frozen 9.8e-5
+    and 4.5e-5, MBC 1.1e-4 and 2.7e-5)."""
+    fem = analyse(damped_h9["fem"], analysis, n_modes=70)
+    fembs = analyse(damped_h9["fembs"], analysis)
+    (ff, zf), (fb, zb) = _damped_band(fem), _damped_band(fembs)
+    assert len(ff) > 40 and len(fb) == len(ff)
+    assert np.max(zf) > 0.1  # the damping is there (the elastic lag and torsion modes)
+    assert np.max(np.abs(fb / ff - 1)) < 5e-4
+    assert np.max(np.abs(zb - zf)) < 2e-3

@@ -18,8 +18,12 @@ Jacobians (Richardson's 2 J(e) - J(2 e) with :mod:`h9.mbs.tree`'s steps, branch 
 ``blade.tension = "midpoint"`` the constant stiffness (Omega^2 Q^T (KN_mid - KN_exact) Q, Q the first-order
 map of every blade coordinate onto each piece's FE DOFs) turns the exact tension into GYRBLAD's
 element-wise one, as on the MBS side. A blade on a fixed hub is a conservative gyroscopic system
-(the lag dampers aside): its K is taken symmetric and D skew plus the dampers, which removes the
-Jacobians' round-off (1e-13 of the largest entry). ``blade.geometric_stiffening = false`` drops all
+but for its dampers: its K is taken symmetric and D skew (undamped) or as Exudyn's (damped), which removes
+the Jacobians' round-off (1e-13 of the largest entry). Dampers act inside the Exudyn model: the lag
+damper as the lag-hinge joint's damper, the suspension's as on the MBS side, and structural damping as
+beta K0 z' in every piece's user function (K0 its elastic stiffness on its coordinates, beta = 2 zeta /
+omega_ref with omega_ref the first non-rotating elastic flap mode of this model's blade:
+:func:`flap_reference`). ``blade.geometric_stiffening = false`` drops all
 tension stiffness (the prestress) of the pieces: the blades then have the inertial (spin softening
 and centrifugal) terms only, as a flexible body with a constant modal stiffness.
 
@@ -40,18 +44,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
+from functools import lru_cache
 
 import exudyn as exu
 import numpy as np
 
-from h9.config import ConfigError, ModelConfig
+from h9.config import BladeConfig, ConfigError, ModelConfig, RotorConfig
 from h9.fembs.body import BladeObject, FlexBody, tree_path
 from h9.fembs.pieces import NODE_FAMILIES, TIP_NAMES
-from h9.fembs.rotor import Placement, add_blades
+from h9.fembs.rotor import Placement, add_blade, add_blades
 from h9.linear import Dofs, LinearSystem
 from h9.mbs.helicopter import helicopter_joints
 from h9.mbs.rotor import blade_azimuths
 from h9.mbs.tree import VELOCITY_STEP_FACTOR, Joint, Tree, _jacobian, build, mass_matrix, subtree
+from h9.structure.blade import reference_flap_rad_s
 
 PLACEHOLDER_MASS_KG = 1e-300
 """Mass of the tree's massless links (interface joints, hinges: the pieces' mass is in the flexible bodies).
@@ -84,17 +90,45 @@ def rigid_trunk(cfg: ModelConfig, omega: float) -> tuple[list[Joint], int]:
     return trunk, hub
 
 
-def _check(cfg: ModelConfig) -> None:
-    for k, b in enumerate(cfg.blades):
-        if b.structural_damping_ratio > 0:
-            raise ConfigError(f"blade {k + 1}: structural damping is not modelled on the FEMBS side; use --method fem "
-                              "or mbs", file=cfg.source, key="blade.structural_damping_ratio")
+def rest_matrices(placements: list[Placement], joints: list[Joint], n: int) -> tuple[np.ndarray, np.ndarray]:
+    """M and K of the model at rest (Omega = 0) on all its ``n`` coordinates, from the pieces: the FE
+    consistent mass of every piece's first-order map (what its particles carry) and its elastic stiffness
+    on its own coordinates (what its user function applies)."""
+    M, K = np.zeros((n, n)), np.zeros((n, n))
+    for p, modal in zip(placements, modal_coordinates(placements, len(joints))):
+        columns = blade_coordinates(p, joints, modal)
+        Q = first_order_map(p, joints, columns)
+        M[np.ix_(columns, columns)] += Q.T @ p.piece.M @ Q
+        z = np.concatenate([np.asarray(p.tip_joints, dtype=int), modal]).astype(int)
+        K[np.ix_(z, z)] += p.piece.stiffness[0]
+    return M, K
 
 
-def damper_vector(cfg: ModelConfig, joints: list[Joint]) -> np.ndarray:
-    """Viscous damping (N m s/rad) of every tree joint: the lag dampers on the lag hinges."""
-    return np.array([cfg.blades[j.blade].lag_damper_nms_rad if j.label.endswith(".lag_hinge") else 0.0
-                     for j in joints])
+@lru_cache(maxsize=16)
+def flap_reference(blade: BladeConfig, rotor: RotorConfig) -> float:
+    """omega_ref (rad/s): the first non-rotating elastic flap mode of this model's blade.
+
+    The blade alone on a fixed hub at rest (its pitch and delta3, azimuth 0, undamped), with its modes
+    (``blade.n_modes``) and pieces: M and K of :func:`rest_matrices` in the exported, hub-relative
+    coordinates, which is the FEMBS linearization at Omega = 0 (``tests/test_fembs.py``); then the FEM
+    side's rule (:func:`h9.structure.blade.reference_flap_rad_s`: the hinges' zero modes skipped, the first
+    mode whose largest kinetic-energy share is flap, its Rayleigh quotient)."""
+    joints = [Joint("hub", "R", "R", "z", -1, np.zeros(3), np.eye(3), driven=True)]
+    placements = add_blade(blade, rotor, 0, 0.0, joints, 0, np.zeros(3))
+    n = len(joints) + sum(p.piece.n_modal for p in placements)
+    M, K = rest_matrices(placements, joints, n)
+    T = hub_relative(placements, joints, n)[1:, 1:]
+    M, K = (T.T @ A[1:, 1:] @ T for A in (M, K))
+    return reference_flap_rad_s(0.5 * (M + M.T), 0.5 * (K + K.T), dof_table(joints, placements).families)
+
+
+def structural_damping_coefficient(blade: BladeConfig, rotor: RotorConfig) -> float:
+    """beta (s) of the blade's structural damping D = beta K0 on its pieces: 2 zeta / omega_ref
+    (:func:`flap_reference`), zeta = ``blade.structural_damping_ratio``; 0 without."""
+    zeta = blade.structural_damping_ratio
+    if zeta == 0.0:
+        return 0.0
+    return 2.0 * zeta / flap_reference(blade, rotor)
 
 
 def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = None,
@@ -102,7 +136,6 @@ def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = 
                  ) -> tuple[FlexTree, list[Placement], list[FlexBody], list[int]]:
     """The assembled Exudyn system with every blade (or ``blades``) on the trunk (:func:`rigid_trunk`, or
     copies of ``trunk``'s joints); the pieces' placements and bodies, and every blade's object number."""
-    _check(cfg)
     trunk_joints, hub = rigid_trunk(cfg, omega) if trunk is None else trunk
     joints = [replace(j) for j in trunk_joints]
     placements = add_blades(cfg, joints, hub, np.zeros(3), blades)
@@ -111,13 +144,11 @@ def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = 
             j.mass = PLACEHOLDER_MASS_KG
     tree = build(joints)
     flex = FlexTree(tree.joints, tree.system, tree.mbs, tree.node, tree.obj)
-    damper = damper_vector(cfg, joints)
-    if np.any(damper > 0):
-        flex.set_parameter("jointDControlVector", damper)
     n_tree = len(joints)
     bodies, objects = [], []
     stiffening = cfg.blade.geometric_stiffening
     for k in dict.fromkeys(p.blade for p in placements):
+        beta = structural_damping_coefficient(cfg.blades[k], cfg.rotor)
         pieces = [p for p in placements if p.blade == k]
         path = tree_path(joints, pieces[-1].base)
         depth = {pj.coordinate: i + 1 for i, pj in enumerate(path)}
@@ -125,7 +156,7 @@ def build_system(cfg: ModelConfig, omega: float, blades: Sequence[int] | None = 
         for p in pieces:
             z_index = np.concatenate([np.asarray(p.tip_joints, dtype=int), n_obj + np.arange(p.piece.n_modal)])
             blade_bodies.append(FlexBody.on_link(p.piece, depth[p.base], p.frame, p.origin_m, z_index, omega,
-                                                 stiffening))
+                                                 stiffening, beta))
             if p.piece.n_modal:
                 zeros = [0.0] * p.piece.n_modal
                 nodes.append(tree.mbs.AddNode(exu.itemInterface.NodeGenericODE2(
@@ -325,9 +356,9 @@ def linear_system(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     T = T_all[np.ix_(free, free)]
     sel = np.ix_(free, free)
     M, D, K = (T.T @ A[sel] @ T for A in (M, D, K))
-    if cfg.kind == "blade":  # conservative gyroscopic: round-off of the Jacobians off (docs/fembs.md)
-        damper = np.diag(np.concatenate([damper_vector(cfg, joints), np.zeros(tree.n - n_tree)])[free])
-        D = 0.5 * (D - D.T) + damper
+    if cfg.kind == "blade":  # conservative gyroscopic but for the dampers: round-off off (docs/fembs.md)
+        damped = any(b.lag_damper_nms_rad > 0 or b.structural_damping_ratio > 0 for b in cfg.blades)
+        D = 0.5 * (D - D.T) + (0.5 * (D + D.T) if damped else 0.0)
         K = 0.5 * (K + K.T)
     meta = {"model": cfg.name, "method": "fembs", "equilibrium": "nominal", "tension": cfg.blade.tension,
             "n_elements": cfg.blade.n_elements, "n_modes": cfg.blade.n_modes,

@@ -23,9 +23,10 @@ the bias J' q' come from the path's forward kinematics evaluated once at complex
 q + i h q' (complex step, exact to round-off). Hence
 
     mass matrix     G^T (sum m B^T B) G,                  G = [[J, 0], [selection of z]]
-    force (RHS)    -G^T sum m B^T (B (J' q', 0) + c) - [0, (K0 + s Omega^2 KN_exact) z]
+    force (RHS)    -G^T sum m B^T (B (J' q', 0) + c) - [0, (K0 + s Omega^2 KN_exact) z + beta K0 z']
 
 with c = omega x v + omega x (omega x r) + 2 omega x r' + r''_b and s = 1 with geometric stiffening:
+beta K0 z' the structural (Kelvin-Voigt) damping of the elastic stiffness (:mod:`h9.fembs.assembly`),
 K0 the elastic and KN_exact the centrifugal-tension stiffness of the piece on its coordinates, the
 prestress of the exact rotating equilibrium at the model's rotor speed Omega (the tension of the
 blade outboard of each element, which the nominal forces of the reference state stand for). Exudyn
@@ -152,7 +153,8 @@ class FlexBody:
     ``depth``: how many joints of the blade's :class:`Path` lead to the base link; ``frame``, ``origin_m``:
     the piece's axes and inboard node in base-link axes; ``z_index``: the piece's coordinates among its
     object's (its interface joints, in :data:`h9.fembs.pieces.TIP_NAMES` order, then its modes);
-    ``stiffness``: K0 + Omega^2 KN_exact (or K0 alone without geometric stiffening) on them.
+    ``stiffness``: K0 + Omega^2 KN_exact (or K0 alone without geometric stiffening) on them; ``damping``:
+    the structural damping beta K0 on them (None without).
     """
 
     piece: Piece
@@ -161,16 +163,19 @@ class FlexBody:
     origin_m: np.ndarray
     z_index: np.ndarray
     stiffness: np.ndarray
+    damping: np.ndarray | None
 
     @classmethod
     def on_link(cls, piece: Piece, depth: int, frame: np.ndarray, origin_m: np.ndarray, z_index: np.ndarray,
-                omega: float, stiffening: bool) -> FlexBody:
-        """The piece with its stiffness at rotor speed ``omega`` (rad/s), with or without geometric stiffening."""
+                omega: float, stiffening: bool, beta: float = 0.0) -> FlexBody:
+        """The piece with its stiffness at rotor speed ``omega`` (rad/s), with or without geometric stiffening,
+        and structural damping ``beta`` (s) times its elastic stiffness K0."""
         if len(z_index) != piece.n:
             raise ValueError(f"the piece has {piece.n} coordinates, got {len(z_index)}")
         K0, KN = piece.stiffness
         return cls(piece, depth, np.asarray(frame, dtype=complex), np.asarray(origin_m, dtype=complex),
-                   np.asarray(z_index, dtype=int), K0 + omega**2 * KN if stiffening else K0)
+                   np.asarray(z_index, dtype=int), K0 + omega**2 * KN if stiffening else K0,
+                   beta * K0 if beta > 0.0 else None)
 
 
 class BladeObject:
@@ -200,6 +205,9 @@ class BladeObject:
         self.N = self.translation.reshape(-1, nz)
         self.T = self.rotation.reshape(-1, nz)
         self.stiffness = sla.block_diag(*[b.stiffness for b in bodies])
+        damped = any(b.damping is not None for b in bodies)
+        self.damping = sla.block_diag(*[np.zeros_like(b.stiffness) if b.damping is None else b.damping
+                                        for b in bodies]) if damped else None
         self.slices = [slice(rows[f], rows[f + 1]) for f in range(len(bodies))]
         self._frames: tuple[bytes, tuple] = (b"", ())
         self._sections: tuple[bytes, tuple] = (b"", ())
@@ -292,6 +300,8 @@ class BladeObject:
             out[self.path.index[: b.depth]] -= J.T @ np.concatenate([F, Mo])
         Qz = self.N.T @ mac.ravel() + self.T.T @ self.offset_transpose(th, mae).ravel()
         out[self.z_index] -= Qz + self.stiffness @ z
+        if self.damping is not None:
+            out[self.z_index] -= self.damping @ zd
         return out
 
     def mass(self, mbs: exu.MainSystem, t: float, item: int, y: list[float], yd: list[float]) -> np.ndarray:
