@@ -1,9 +1,11 @@
-"""Benchmark: one H9 operating point on the Exudyn side (build, linearize, 60 modes), in parts.
+"""Benchmark: one H9 operating point on the Exudyn side (build, linearize, 60 modes), in parts, and the
+FEMBS point beside it.
 
 Prints and writes ``results/mbs/timing.md``: wall and CPU seconds (best of ``--repeat``) of every
 part and of the whole point, and, measured in the same run, the Richardson Jacobians of the whole
-tree at once (the way before the branch-wise linearization) for the ratio. Run it on a quiet machine
-with ``OPENBLAS_NUM_THREADS=1``.
+tree at once (the way before the branch-wise linearization) for the ratio; then the MBS and the FEMBS
+point (``blade.n_modes`` as configured, 40) measured alternately, and their ratio (target: FEMBS at
+most 3 times MBS). Run it on a quiet machine with ``OPENBLAS_NUM_THREADS=1``.
 
     python studies/bench_point.py [--speed 6] [--repeat 5]
 """
@@ -19,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from h9.config import load
+from h9.fembs.assembly import linear_system as fembs_system
 from h9.mbs import tree
 from h9.mbs.assembly import equilibrium_state, linear_system
 from h9.mbs.helicopter import helicopter_joints
@@ -44,6 +47,17 @@ def best_of(repeat: int, run: Callable[[], object]) -> tuple[float, float]:
     return wall, cpu
 
 
+def side_by_side(repeat: int, runs: dict[str, Callable[[], object]]) -> dict[str, tuple[float, float]]:
+    """Best wall and CPU seconds of every run, the runs taken in turn ``repeat`` times (the machine's load
+    then weighs on each alike)."""
+    best = {name: (np.inf, np.inf) for name in runs}
+    for _ in range(repeat):
+        for name, run in runs.items():
+            w, c = best_of(1, run)
+            best[name] = (min(best[name][0], w), min(best[name][1], c))
+    return best
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--speed", type=float, default=6.0, help="main-rotor speed, Hz")
@@ -67,6 +81,16 @@ def main() -> None:
             tree._jacobian(tr, q, f, vel) for f, vel in ((1.0, False), (2.0, False), (v, True), (2 * v, True))],
     }
     rows = {name: best_of(args.repeat, run) for name, run in parts.items()}
+    fembs = fembs_system(cfg, args.speed)
+    rows["FEMBS: build + linearize (h9.fembs.assembly.linear_system)"] = best_of(
+        args.repeat, lambda: fembs_system(cfg, args.speed))
+    rows[f"FEMBS: {N_MODES} modes (h9.modes.solve)"] = best_of(args.repeat, lambda: solve(fembs, N_MODES))
+    pair = side_by_side(args.repeat, {
+        "mbs": lambda: solve(linear_system(cfg, args.speed), N_MODES),
+        "fembs": lambda: solve(fembs_system(cfg, args.speed), N_MODES)})
+    rows["**MBS point**, in turn with the FEMBS one"] = pair["mbs"]
+    rows[f"**FEMBS point** ({cfg.blade.n_modes} modes per blade, {fembs.n_dof} coordinates)"] = pair["fembs"]
+    ratio = pair["fembs"][1] / pair["mbs"][1]
     point = rows[f"**one point** (linear_system + {N_MODES} modes)"]
     branch = rows["M, and K, D branch by branch (h9.mbs.tree.linearize)"]
     whole = rows["for comparison: K, D from the whole tree's Jacobians"]
@@ -80,7 +104,9 @@ def main() -> None:
     lines += [f"| {k} | {w:.3f} | {c:.3f} |" for k, (w, c) in rows.items()]
     lines += ["", f"One point: {point[0]:.2f} s wall, {point[1]:.2f} s CPU, one process (target 2 s on 2 cores). "
               f"Branch-wise linearization {branch[0]:.2f} s against {whole[0]:.2f} s for the whole tree's "
-              f"Jacobians alone (ratio {whole[0] / branch[0]:.1f})."]
+              f"Jacobians alone (ratio {whole[0] / branch[0]:.1f}).", "",
+              f"FEMBS point against MBS point, measured in turn: {pair['fembs'][1]:.2f} s against "
+              f"{pair['mbs'][1]:.2f} s CPU, ratio **{ratio:.2f}** (target at most 3)."]
     OUT.mkdir(parents=True, exist_ok=True)
     (OUT / "timing.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
