@@ -3,7 +3,10 @@
 Dimensionless lift per unit span (eq. 25a), U_T = r + mu sin psi:
 F = (s/2) { U_T^2 [theta0 + theta_s sin psi + theta_c cos psi + sum theta_qj q_j]
             - U_T [lambda + sum phi_j q_j' + mu cos psi sum phi_j' q_j] }.
-It is written F = s sum_k V_k x_k - s [V^C_j q_j' + (V^K_j + theta_qj V_1) q_j] (eq. 26) with the
+The section lift is :func:`h9.airloads.section_loads` (the strip theory the model sides share) with
+a = 1, no drag, per rho a c Omega^2 R^2; its derivatives about zero pitch and inflow, V_1 = dF/dtheta =
+U_T^2/2 and -dF/dU_P = U_T/2, are the coefficients below. It is written
+F = s sum_k V_k x_k - s [V^C_j q_j' + (V^K_j + theta_qj V_1) q_j] (eq. 26) with the
 forcing "controls" x = (theta0, theta_s, theta_c, alpha_c, lambda_0), all in rad (lambda_0, a uniform
 inflow ratio positive down through the disc, is dimensionless).
 
@@ -27,6 +30,7 @@ from typing import Literal
 
 import numpy as np
 
+from h9.airloads import section_loads
 from h9.flap.blade import FlapModes
 from h9.flap.fourier import azimuths
 
@@ -129,13 +133,15 @@ def periodic_coefficients(modes: FlapModes | None, mu: float, aero: Aerodynamics
     else:
         phi, dphi = (f.reshape((modes.n_modes,) + r.shape) for f in modes.shapes(r.ravel()))
     g = np.concatenate([phi, r[None], np.ones_like(r)[None]]) * sw[None]  # test functions x s x weight
-    v1 = ut**2 / 2
-    v4 = mu * sin * ut / 2 if aero.alpha_c == "report" else mu * ut / 2
-    forcing_v = np.stack([v1, v1 * sin, v1 * cos, v4, -ut / 2], axis=-1)  # (IN, n_r, 5)
+    lift = section_loads(ut, 0.0, 0.0, lift_slope=1.0)  # eq. 25a about zero pitch and inflow
+    v1 = lift.dn_dtheta  # U_T^2 / 2
+    vc = -lift.dn_dup  # U_T / 2
+    v4 = mu * sin * vc if aero.alpha_c == "report" else mu * vc
+    forcing_v = np.stack([v1, v1 * sin, v1 * cos, v4, lift.dn_dup], axis=-1)  # (IN, n_r, 5)
     gt = g.transpose(1, 0, 2)  # (IN, J+2, n_r): batched matrix products over the azimuths
     return PeriodicCoefficients(
-        damping=gt @ (phi * ut / 2).transpose(1, 2, 0),
-        stiffness=gt @ (dphi * mu * cos * ut / 2).transpose(1, 2, 0),
+        damping=gt @ (phi * vc).transpose(1, 2, 0),
+        stiffness=gt @ (dphi * mu * cos * vc).transpose(1, 2, 0),
         pitch=(gt @ v1[:, :, None])[..., 0],
         forcing=gt @ forcing_v,
     )
