@@ -8,6 +8,7 @@ import scipy.linalg as sla
 
 from h9.config import BladeConfig, ModelConfig
 from h9.linear import LinearSystem
+from h9.structure.aero import rotor_airloads, static_deflection
 from h9.structure.blade import BladeMatrices, blade_matrices
 
 
@@ -33,12 +34,21 @@ def rotor_blades(cfg: ModelConfig) -> tuple[BladeMatrices, ...]:
 def blades_on_fixed_hub(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
     """The ``n_blades`` blades of ``cfg.blades`` on a hub turning at ``speed_hz`` (Hz) about a fixed axis.
 
-    The system is time-invariant in the rotating frame, so the frozen analysis is exact here.
+    The system is time-invariant in the rotating frame, so the frozen analysis is exact here. With
+    ``[aero]`` every blade gets its linearized airloads (:mod:`h9.structure.aero`) and ``meta["aero"]`` the
+    trim and blade 1's static response to the steady airloads.
     """
     omega = 2.0 * math.pi * speed_hz
     bms = rotor_blades(cfg)
     matrices = {id(bm): bm.at(omega) for bm in bms}
     M, D, K = zip(*(matrices[id(bm)] for bm in bms))
+    meta = {}
+    air = rotor_airloads(cfg, bms, omega)
+    if air is not None:  # strip theory about the hover trim (h9.structure.aero), blade by blade
+        aero = {id(ba): ba.on_fixed_hub(bm) for bm, ba in zip(bms, air.blades)}
+        D = tuple(d + aero[id(ba)][0] for d, ba in zip(D, air.blades))
+        K = tuple(k + aero[id(ba)][1] for k, ba in zip(K, air.blades))
+        meta["aero"] = air.summary(static_deflection(bms[0], air.blades[0], matrices[id(bms[0])][1:]))
     return LinearSystem(
         M=sla.block_diag(*M),
         D=sla.block_diag(*D),
@@ -47,7 +57,7 @@ def blades_on_fixed_hub(cfg: ModelConfig, speed_hz: float) -> LinearSystem:
         omega_rad_s=omega,
         blade_azimuths_rad=blade_azimuths(cfg),
         meta={"model": cfg.name, "method": "fem", "n_elements": len(bms[0].node_x) - 1,
-              "tension": cfg.blade.tension if cfg.blade else None, "identical_blades": cfg.identical_blades},
+              "tension": cfg.blade.tension if cfg.blade else None, "identical_blades": cfg.identical_blades, **meta},
     )
 
 
