@@ -13,7 +13,10 @@ displacement and rotation there, the hub's rigid field included):
 
 (the aerodynamic frame turns with the span axis, not with rx, which is pitch). Virtual work
 int du . dF dx with the element shape functions gives, per blade in its full DOFs (6 per node copy),
-the generalized airload f = f0 - C_a u_full' - K_a u_full (:class:`BladeAirloads`).
+the generalized airload f = f0 - C_a u_full' - K_a u_full (:class:`BladeAirloads`). A rigid rotation of
+the rotor changes no angle of attack (the pitch rx it adds is cancelled by the U_P of its rigid-field
+velocity) but turns the thrust with the disc: the in-plane part through dF_t = L rx, the radial part
+through dF_x; both are needed for the thrust to stay normal to the disc.
 
 * Blades on a fixed hub: u_full = T q, so D += T^T C_a T, K += T^T K_a T.
 * The helicopter: u_full = P(t) q_f + T q_b = Q z (:mod:`h9.structure.helicopter`, Q = [P, T], P the hub's
@@ -22,9 +25,11 @@ the generalized airload f = f0 - C_a u_full' - K_a u_full (:class:`BladeAirloads
   (:func:`coupled_blocks`).
 
 Neglected (docs/aero.md measures it): the static deflection under the steady airloads (coning, lag, twist;
-the linearization is about the undeformed state) and the geometric stiffness of the steady airloads on
-second-order kinematics; the constant f0 (the trim's thrust and torque) is not part of the homogeneous
-linear system. The inflow is uniform and frozen in space (no dynamic inflow).
+the linearization is about the undeformed state) and the work of the steady airloads on second-order
+kinematics (their geometric stiffness beyond the turning of the load with the section). The constant f0
+(the trim's thrust and torque) is not part of the homogeneous linear system, nor is whatever would
+balance it on the free body (no gravity, no trim of the fuselage). The inflow is uniform and frozen in
+space (no dynamic inflow).
 """
 
 from __future__ import annotations

@@ -35,6 +35,11 @@ axes with the principal inertias. The tail rotor adds only its spin: the gyrosco
 fuselage rotation rates, h = J_s Omega_tr (+-e_y). The blades' own damping (lag dampers, structural
 damping; :class:`h9.structure.blade.BladeMatrices`) acts on their relative DOFs, so it enters D as their
 diagonal blocks, as the suspension dampers do on the suspension DOFs (docs/damping.md).
+
+Aerodynamics (``[aero]``, docs/aero.md): every blade's linearized strip-theory airloads
+(:mod:`h9.structure.aero`) act on its full displacement u = P q_f + T q_b, so the hub motion enters the
+section velocities; they add Q^T C_a Q to D and Q^T (C_a Q' + K_a Q) to K (``aero_forms``), periodic like
+the coupling forms.
 """
 
 from __future__ import annotations
@@ -48,6 +53,7 @@ import numpy as np
 from h9.config import ModelConfig
 from h9.linear import Dofs, LinearSystem
 from h9.rigid_body import principal_axes, rigid_body_mass, skew
+from h9.structure.aero import coupled_blocks, rotor_airloads, static_deflection
 from h9.structure.assembly import blade_azimuths, rotor_blades
 from h9.structure.blade import BladeMatrices
 
@@ -184,6 +190,7 @@ class HelicopterModel:
         self.nb = len(self.blades[0].dofs)
         self.n_blades = cfg.rotor.n_blades
         self.n = NF + self.n_blades * self.nb
+        self.air = rotor_airloads(cfg, self.blades, self.omega)
         self._constant_parts()
 
     # ---- parts that do not depend on time ---------------------------------------------------------
@@ -261,6 +268,37 @@ class HelicopterModel:
             M[b, b], C[b, b], E[b, b] = blocks[id(bm)]
         return M, C, E
 
+    def _rigid_field(self, fl: _BladeFields, Rt: np.ndarray, wz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """P (n_full x 12), the blade-frame rigid field of the hub motion for the blade frame R_z(psi) (Rt its
+        transpose), and its time derivative P' (``wz`` = Omega [e_z]x)."""
+        Rt_dot = -wz @ Rt
+        P = fl.translation @ Rt @ self.A_d + fl.rotation @ Rt @ self.A_t
+        Pd = fl.translation @ Rt_dot @ self.A_d + fl.rotation @ Rt_dot @ self.A_t
+        return P, Pd
+
+    def aero_forms(self, psi1: float) -> tuple[np.ndarray, np.ndarray]:
+        """The airloads' D_a, K_a (n x n) with blade 1 at psi1: Q^T C_a Q and Q^T (C_a Q' + K_a Q), Q = [P, T]
+        (:mod:`h9.structure.aero`); zero without ``[aero]``."""
+        n = self.n
+        Da, Ka = np.zeros((n, n)), np.zeros((n, n))
+        if self.air is None:
+            return Da, Ka
+        wz = self.omega * skew(np.array([0.0, 0.0, 1.0]))
+        f = slice(0, NF)
+        for k, (bf, ba) in enumerate(zip(self._forms, self.air.blades)):
+            P, Pd = self._rigid_field(bf.fields, _rz(psi1 + 2.0 * math.pi * k / self.n_blades).T, wz)
+            b = self._blade_slice(k)
+            D_f, K_f, D_bf, K_bf, D_bb, K_bb = coupled_blocks(ba, P, Pd, bf.bm.T)
+            Da[f, f] += D_f[:, :NF]
+            Ka[f, f] += K_f[:, :NF]
+            Da[f, b] += D_f[:, NF:]
+            Ka[f, b] += K_f[:, NF:]
+            Da[b, f] += D_bf
+            Ka[b, f] += K_bf
+            Da[b, b] += D_bb
+            Ka[b, b] += K_bb
+        return Da, Ka
+
     def coupling_forms(self, t: float, psi1: float) -> list[tuple[np.ndarray, np.ndarray]]:
         """Time-dependent rows and columns of M, C, E (blade 1 at psi1 + Omega t).
 
@@ -281,10 +319,8 @@ class HelicopterModel:
             fl, Mf, T = bf.fields, bf.bm.full_M, bf.bm.T
             psi = psi1 + w * t + 2.0 * math.pi * k / self.n_blades
             Rt = _rz(psi).T
-            Rt_dot = -wz @ Rt
             # first order: blade displacement u = P q_f + T q_b, with P the rigid field of the hub motion
-            P = fl.translation @ Rt @ self.A_d + fl.rotation @ Rt @ self.A_t
-            Pd = fl.translation @ Rt_dot @ self.A_d + fl.rotation @ Rt_dot @ self.A_t
+            P, Pd = self._rigid_field(fl, Rt, wz)
             b = self._blade_slice(k)
             bc = slice(b.start - NF, b.stop - NF)
             MP, MPd, C0P, E0P = Mf @ P, Mf @ Pd, bf.C0 @ P, bf.E0 @ P
@@ -349,6 +385,12 @@ class HelicopterModel:
             Md = Cd = zero
         D = Md + C - C.T + self.D_const
         K = Cd - E + self.KV
+        meta = {}
+        if self.air is not None:
+            Da, Ka = self.aero_forms(psi1)
+            D, K = D + Da, K + Ka
+            bm = self.blades[0]
+            meta["aero"] = self.air.summary(static_deflection(bm, self.air.blades[0], bm.at(self.omega)[1:]))
         M = 0.5 * (M + M.T)
         n_bl = self.n_blades
         return LinearSystem(
@@ -361,7 +403,8 @@ class HelicopterModel:
             meta={"model": self.cfg.name, "method": "fem", "n_elements": len(self.blades[0].node_x) - 1,
                   "tension": self.cfg.blade.tension if self.cfg.blade else None,
                   "identical_blades": self.cfg.identical_blades,
-                  "suspension_stiffness": suspension_stiffness(self.cfg, self.rotor_inertia_at_suspension).tolist()},
+                  "suspension_stiffness": suspension_stiffness(self.cfg, self.rotor_inertia_at_suspension).tolist(),
+                  **meta},
             at_azimuth=self.system,
         )
 
