@@ -16,6 +16,12 @@ The reference state is the undeformed rotor turning at Omega = 2 pi speed_hz. Tw
 * ``"deformed"``: no nominal forces; a static solve (velocity terms included) finds the
   centrifugally stretched and untwisted steady state, and the system is linearized there.
 
+With ``[aero]`` the blades carry the strip-theory airloads of the hover trim as the tree's
+forceUserFunction (:mod:`h9.mbs.aero`): as perturbations about the reference state for "nominal"
+(the FEM's linearization), in full for "deformed", whose static solve (trunk held) then finds the blades
+coned and lagged under centrifugal plus steady airloads: the consistent trim. ``meta["aero"]`` holds the
+trim (and, "deformed", blade 1's tip deflection).
+
 Each blade is built from its own ``cfg.blades[k]``. Damping is inside the Exudyn model, as joint
 dampers (:mod:`h9.mbs.tree`): lag dampers on the lag hinges, structural dampers on the blade
 chains' elastic joints (:func:`h9.mbs.blade.structural_damping_coefficient`), suspension dampers;
@@ -39,6 +45,7 @@ import numpy as np
 
 from h9.config import ConfigError, ModelConfig
 from h9.linear import LinearSystem
+from h9.mbs.aero import aero_spec
 from h9.mbs.coordinates import physical
 from h9.mbs.helicopter import helicopter_joints
 from h9.mbs.rotor import blade_azimuths, blade_frames, fixed_hub_joints, stiffness_corrections
@@ -56,7 +63,9 @@ def equilibrium_state(tree: Tree, equilibrium: Equilibrium) -> np.ndarray:
         return np.zeros(tree.n)
     if equilibrium != "deformed":
         raise ValueError(f"unknown equilibrium {equilibrium!r}; use 'nominal' or 'deformed'")
-    driven = np.array([j.driven for j in tree.joints])
+    # held in the static solve: the driven joints and, under airloads, the whole trunk (the trim's thrust
+    # and torque are not balanced on the free body; the blades cone and lag on a hub held in place)
+    driven = np.array([j.driven or (tree.aero is not None and not b) for j, b in zip(tree.joints, blade)])
     stiffness = np.array([j.stiffness for j in tree.joints])
     tree.set_parameter("jointPControlVector", np.where(driven, 1e12, stiffness))
     sim = simulation_settings()
@@ -82,7 +91,9 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     else:
         raise ConfigError(f"the Exudyn side has no model of kind {cfg.kind!r}; use --method fem", file=cfg.source,
                           key="method")
-    tree = build(joints)
+    aero = aero_spec(cfg, omega, blade_frames(cfg, joints), np.zeros(3),
+                     "perturbation" if equilibrium == "nominal" else "full")
+    tree = build(joints, aero)
     q = equilibrium_state(tree, equilibrium)
     free = [i for i, j in enumerate(joints) if not j.driven]
     residual = float(np.max(np.abs(tree.residual(q)[free])))
@@ -93,6 +104,8 @@ def linear_system(cfg: ModelConfig, speed_hz: float, equilibrium: Equilibrium = 
     meta = {"method": "mbs", "equilibrium": equilibrium, "tension": cfg.blade.tension,
             "n_segments": cfg.blade.n_segments, "coordinates": p.forward @ q[free],
             "equilibrium_residual": residual, "identical_blades": cfg.identical_blades}
+    if aero is not None:
+        meta["aero"] = aero.summary(p.dofs, meta["coordinates"], cfg.blade.length_m)
     rotation = next((j for j in joints if j.label == "fus.rx"), None)
     if rotation is not None:  # fus.x|y|z move the total CG, fus.rx|ry|rz turn about the principal axes
         meta["rigid_body_point_m"] = rotation.position

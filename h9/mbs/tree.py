@@ -14,15 +14,16 @@ the deviation from that speed and adds no force at the reference state.
 Linearization (:func:`linearize`) is Exudyn's numerical Jacobian of the nonlinear equations of
 motion at the reference state, with the velocities of the driven joints set. Driven joints
 (constant-speed drives: main-rotor hub on a fixed support, tail-rotor spin) are prescribed motions:
-their rows and columns are removed from M, D, K.
+their rows and columns are removed from M, D, K. Airloads (``build(..., aero)``, :mod:`h9.mbs.aero`) are the
+tree's forceUserFunction, which Exudyn's Jacobian includes (loads added with ``mbs.AddLoad`` it would not).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
-from typing import Literal
+from typing import Literal, Protocol
 
 import exudyn as exu
 import numpy as np
@@ -117,6 +118,12 @@ def simulation_settings(step_factor: float = 1.0) -> exu.SimulationSettings:
     return s
 
 
+class Airloads(Protocol):
+    """Makes the forceUserFunction of a tree from its joints (:class:`h9.mbs.aero.AeroSpec`), or None."""
+
+    def for_joints(self, joints: list[Joint]) -> Callable[..., np.ndarray] | None: ...
+
+
 @dataclass
 class Tree:
     """An Exudyn system holding one kinematic tree, and the joint table it was built from."""
@@ -126,6 +133,8 @@ class Tree:
     mbs: exu.MainSystem
     node: int
     obj: int
+    aero: Airloads | None = None
+    """the airloads the tree was built with (its branch trees get them too)"""
 
     @property
     def n(self) -> int:
@@ -151,8 +160,9 @@ class Tree:
         self.mbs.SetObjectParameter(self.obj, name, np.asarray(value, dtype=float))
 
 
-def build(joints: list[Joint]) -> Tree:
-    """An assembled Exudyn system with one ObjectKinematicTree; joint springs as P, dampers as D control."""
+def build(joints: list[Joint], aero: Airloads | None = None) -> Tree:
+    """An assembled Exudyn system with one ObjectKinematicTree; joint springs as P, dampers as D control;
+    ``aero``: airloads as the tree's forceUserFunction (part of its equations, so of Exudyn's Jacobian)."""
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     n = len(joints)
@@ -168,6 +178,8 @@ def build(joints: list[Joint]) -> Tree:
         coms.append(j.frame.T @ (j.com - j.position))
         inertias.append(j.frame.T @ j.inertia @ j.frame)
     zeros = [0.0] * n
+    user = aero.for_joints(joints) if aero is not None else None
+    user_function = {"forceUserFunction": user} if user is not None else {}
     node = mbs.AddNode(
         exu.itemInterface.NodeGenericODE2(
             referenceCoordinates=zeros,
@@ -191,10 +203,11 @@ def build(joints: list[Joint]) -> Tree:
             jointVelocityOffsetVector=[j.speed for j in joints],
             jointPControlVector=[j.stiffness for j in joints],
             jointDControlVector=[j.damping for j in joints],
+            **user_function,
         )
     )
     mbs.Assemble()
-    return Tree(joints, sc, mbs, node, obj)
+    return Tree(joints, sc, mbs, node, obj, aero)
 
 
 @contextmanager
@@ -251,7 +264,7 @@ def linearize(tree: Tree, q: np.ndarray | None = None) -> tuple[np.ndarray, np.n
     K, D = np.zeros((tree.n, tree.n)), np.zeros((tree.n, tree.n))
     v = VELOCITY_STEP_FACTOR
     for idx, weight in branch_trees(tree.joints):
-        sub = tree if len(idx) == tree.n else build(subtree(tree.joints, idx))
+        sub = tree if len(idx) == tree.n else build(subtree(tree.joints, idx), tree.aero)
         sel = np.ix_(idx, idx)
         K[sel] += weight * (2.0 * _jacobian(sub, q[idx], 1.0, False) - _jacobian(sub, q[idx], 2.0, False))
         D[sel] += weight * (2.0 * _jacobian(sub, q[idx], v, True) - _jacobian(sub, q[idx], 2.0 * v, True))
