@@ -194,9 +194,10 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     n_modes = args.n if args.n is not None else (DEFAULT_MODES_LARGE if system.n_dof > 600 else None)
     modes = analyse(system, args.analysis, n_modes=n_modes, frame=args.frame)
     records = modes.with_labels(args.labels).records()
+    aero = system.meta.get("aero")  # blade aerodynamics ([aero]): Lock number and hover trim
     if args.format == "json":
         doc = {"model": cfg.name, "method": args.method, "analysis": args.analysis,
-               "speed_hz": args.speed, "modes": records}
+               "speed_hz": args.speed, **({"aero": aero} if aero else {}), "modes": records}
         print(json.dumps(with_warnings(doc), indent=1))
     elif args.format == "csv":
         buf = io.StringIO()
@@ -206,6 +207,10 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         print(buf.getvalue(), end="")
     else:
         print(f"{cfg.name}: method {args.method}, analysis {args.analysis}, main rotor {args.speed:g} Hz")
+        if aero:
+            print(f"aero: Lock number {aero['lock_number']:.4g}; hover trim C_T {aero['thrust_coefficient']:.5f}, "
+                  f"lambda {aero['inflow_ratio']:.5f} ({aero['inflow']}), thrust {aero['thrust_n'] / 1e3:.1f} kN"
+                  + (f", coning {aero['coning_deg']:.3f} deg" if "coning_deg" in aero else ""))
         print(f"{'mode':>5} {'label':>7} {'frequency [Hz]':>15} {'damping [-]':>12} {'Re lambda [1/s]':>16}")
         for r in records:
             print(f"{r['index']:5d} {r['label']:>7} {r['frequency_hz']:15.4f} {fixed(r['damping_ratio'], 5):>12} "
