@@ -83,3 +83,29 @@ def test_h9_fem_equals_exudyn_with_air(h9_systems, analysis):
     within 5e-4 relative for 1-60 Hz (as without air), damping ratios within 0.002 (measured: 1.4e-4 and
     5.6e-5, frozen and MBC)."""
     assert _agree(h9_systems, analysis, 5e-4, 2e-3) > 0.05
+
+
+@pytest.mark.parametrize("mode", ["perturbation", "full"])
+def test_one_joint_shortcut_is_the_full_evaluation(mode):
+    """The user function re-evaluates only the points outboard of a single moved joint (what Exudyn's
+    Jacobian asks for column by column); at a random state of the H9 tree that equals the full evaluation
+    to round-off for positions and velocities of blade, hub-path and other joints."""
+    from h9.mbs.helicopter import helicopter_joints
+
+    cfg = config.load("h9", {"aero.inflow": "momentum"})
+    omega = 2 * np.pi * 6.0
+    joints = helicopter_joints(cfg, omega)
+    f = aero_spec(cfg, omega, blade_frames(cfg, joints), np.zeros(3), mode).for_joints(joints)
+    rng = np.random.default_rng(3)
+    q0 = rng.normal(0.0, 0.02, len(joints))
+    v0 = np.array([j.speed for j in joints]) + rng.normal(0.0, 0.5, len(joints))
+    f(None, 0.0, 0, q0, v0)
+    for g in [*range(14), *rng.choice(np.arange(14, len(joints)), 30, replace=False)]:
+        for moved in (0, 1):
+            q, v = q0.copy(), v0.copy()
+            (q if moved == 0 else v)[g] += 1e-3
+            short = f(None, 0.0, 0, q, v)
+            f._base = None
+            full = f(None, 0.0, 0, q, v)
+            f(None, 0.0, 0, q0, v0)  # the kept state again
+            assert np.max(np.abs(short - full)) <= 1e-14 * np.max(np.abs(full))

@@ -57,7 +57,7 @@ def _rodrigues(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise a x b of (n, 3) arrays (np.cross is slow on many short rows)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out = np.empty(a.shape if a.ndim >= b.ndim else b.shape)
     out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
     out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
     out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
@@ -91,6 +91,7 @@ class _Chain:
     span: np.ndarray  # (3,) reference radial axis
     tangent: np.ndarray  # (3,) reference in-plane axis
     chord: np.ndarray  # (m, 3) reference chord directions
+    first: np.ndarray  # (n,) index of the first Gauss point on a link at or outboard of each chain joint
 
 
 def _blade_chain(joints: list[Joint], k: int, lb: airloads.LiftingBlade, frame: np.ndarray,
@@ -121,7 +122,8 @@ def _blade_chain(joints: list[Joint], k: int, lb: airloads.LiftingBlade, frame: 
         axes=np.array([j.axis_vector for j in chain]), points=np.array([j.position for j in chain]),
         link=np.array(link), X=centre + r[:, None] * frame[:, 0], weight=np.concatenate(w),
         lift_slope=lb.lift_slope_at(r), drag=lb.drag_at(r), half_rho_chord=lb.half_rho_chord,
-        span=frame[:, 0], tangent=frame[:, 1], chord=chord)
+        span=frame[:, 0], tangent=frame[:, 1], chord=chord,
+        first=np.searchsorted(np.array(link), np.arange(len(chain)), side="left"))
 
 
 class TreeAirloads:
@@ -147,11 +149,14 @@ class TreeAirloads:
         self.hub_path = self._path(next(iter(self.hub))) if self.chains else []
         axis = frames[blades[0]][:, 2] if blades else np.array([0.0, 0.0, 1.0])
         self.v_air = -inflow_m_s * axis
+        self.chain_of = {int(g): k for k, ch in enumerate(self.chains) for g in ch.joints}
         self.reference_forces: list[np.ndarray] | None = None
-        if self.chains and mode == "perturbation":
-            q0 = np.zeros(self.n)
-            qd0 = np.array([j.speed for j in joints])
-            self.reference_forces = self.point_forces(q0, qd0)[0]
+        self._base: dict | None = None
+        if self.chains:
+            q0, qd0 = np.zeros(self.n), np.array([j.speed for j in joints])
+            if mode == "perturbation":
+                self.reference_forces = [st["F"] for st in self._evaluate(q0, qd0)["chains"]]
+            self._base = self._evaluate(q0, qd0)
 
     def _path(self, link: int) -> list[int]:
         """Trunk joints from ``link`` down to the root (link first)."""
@@ -180,70 +185,148 @@ class TreeAirloads:
             out[i] = (dR, d, w, v, a, c)
         return out
 
-    def point_forces(self, q: np.ndarray, qd: np.ndarray) -> tuple[list[np.ndarray], list[tuple], dict[int, tuple]]:
-        """Per chain: the Gauss-point forces (m, 3), weights included; the chain kinematics; the trunk's."""
+    def _chain_state(self, ch: _Chain, hub: tuple, q: np.ndarray, qd: np.ndarray) -> dict[str, np.ndarray]:
+        """One chain's kinematics on the hub link ``hub`` = (dR, d, omega, v0): per joint the current axis a,
+        axis point c and link twist (w, v); per Gauss point the position x, velocity, span axis, chord."""
+        dR_h, d_h, w_h, v_h = hub
+        qc, qdc = q[ch.joints], qd[ch.joints]
+        R = _rodrigues(ch.axes, np.where(ch.revolute, qc, 0.0))
+        dR = dR_h @ _prefix_products(R)  # link rotations
+        dR_p = np.concatenate([dR_h[None], dR[:-1]])
+        a = np.einsum("nij,nj->ni", dR_p, ch.axes)
+        step = np.where(ch.revolute[:, None], np.einsum("nij,nj->ni", dR_p, ch.points - np.einsum(
+            "nij,nj->ni", R, ch.points)), a * qc[:, None])
+        d = d_h + np.cumsum(step, axis=0)
+        d_p = np.concatenate([d_h[None], d[:-1]])
+        c = np.einsum("nij,nj->ni", dR_p, ch.points) + d_p
+        w = w_h + np.cumsum(np.where(ch.revolute[:, None], a * qdc[:, None], 0.0), axis=0)
+        v = v_h + np.cumsum(np.where(ch.revolute[:, None], -qdc[:, None] * _cross(a, c), a * qdc[:, None]), axis=0)
+        hub_pt = ch.link < 0
+        L = np.where(hub_pt, 0, ch.link)
+        Rp = np.where(hub_pt[:, None, None], dR_h, dR[L])
+        x = np.einsum("mij,mj->mi", Rp, ch.X) + np.where(hub_pt[:, None], d_h, d[L])
+        vel = _cross(np.where(hub_pt[:, None], w_h, w[L]), x) + np.where(hub_pt[:, None], v_h, v[L])
+        return {"a": a, "c": c, "w": w, "v": v, "x": x, "vel": vel, "span": Rp @ ch.span,
+                "chord": np.einsum("mij,mj->mi", Rp, ch.chord)}
+
+    def _loads(self, ch: _Chain, x: np.ndarray, vel: np.ndarray, span: np.ndarray, chord: np.ndarray,
+               sel: slice) -> np.ndarray:
+        """Gauss-point forces (weights included) of the points ``sel`` (module docstring)."""
+        t = ch.tangent - (span @ ch.tangent)[:, None] * span
+        t /= np.linalg.norm(t, axis=1)[:, None]
+        n = _cross(span, t)
+        V = vel - self.v_air
+        theta = np.arctan2(np.einsum("mi,mi->m", chord, n), np.einsum("mi,mi->m", chord, t))
+        s = airloads.section_loads(np.einsum("mi,mi->m", V, t), np.einsum("mi,mi->m", V, n), theta,
+                                   lift_slope=ch.lift_slope[sel], drag_coefficient=ch.drag[sel],
+                                   half_rho_chord=ch.half_rho_chord)
+        return ch.weight[sel, None] * (s.normal[:, None] * n - s.tangential[:, None] * t)
+
+    def _generalized(self, k: int, x: np.ndarray, F: np.ndarray, a: np.ndarray, c: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Chain k's joint forces from its point forces F at x (the reference forces taken off in the
+        perturbation mode), and the chain's total force and moment about the origin."""
+        ch = self.chains[k]
+        if self.reference_forces is not None:
+            F = F - self.reference_forces[k]
+        m = len(ch.link)
+        Fc = np.zeros((m + 1, 3))
+        Nc = np.zeros((m + 1, 3))
+        Fc[:m] = np.cumsum(F[::-1], axis=0)[::-1]  # sums over the points from i on (they are in link order)
+        Nc[:m] = np.cumsum(_cross(x, F)[::-1], axis=0)[::-1]
+        F_sub, N_sub = Fc[ch.first], Nc[ch.first]
+        Q = np.where(ch.revolute, np.einsum("ni,ni->n", a, N_sub - _cross(c, F_sub)), np.einsum("ni,ni->n", a, F_sub))
+        return Q, Fc[0], Nc[0]
+
+    def _evaluate(self, q: np.ndarray, qd: np.ndarray) -> dict:
+        """Everything at (q, q'): trunk kinematics, chain states and forces, the joint forces ``out``."""
         trunk = self._trunk_kinematics(q, qd)
-        forces, kin = [], []
-        for ch in self.chains:
-            dR_h, d_h, w_h, v_h = trunk[int(self.parent[ch.joints[0]])][:4]
-            qc, qdc = q[ch.joints], qd[ch.joints]
-            R = _rodrigues(ch.axes, np.where(ch.revolute, qc, 0.0))
-            S = _prefix_products(R)
-            dR = dR_h @ S  # link rotations
-            dR_p = np.concatenate([dR_h[None], dR[:-1]])
-            a = np.einsum("nij,nj->ni", dR_p, ch.axes)
-            step = np.where(ch.revolute[:, None], np.einsum("nij,nj->ni", dR_p, ch.points - np.einsum(
-                "nij,nj->ni", R, ch.points)), a * qc[:, None])
-            d = d_h + np.cumsum(step, axis=0)
-            d_p = np.concatenate([d_h[None], d[:-1]])
-            c = np.einsum("nij,nj->ni", dR_p, ch.points) + d_p
-            w = w_h + np.cumsum(np.where(ch.revolute[:, None], a * qdc[:, None], 0.0), axis=0)
-            v = v_h + np.cumsum(np.where(ch.revolute[:, None], -qdc[:, None] * _cross(a, c), a * qdc[:, None]),
-                                axis=0)
-            hub = ch.link < 0
-            L = np.where(hub, 0, ch.link)
-            Rp = np.where(hub[:, None, None], dR_h, dR[L])
-            x = np.einsum("mij,mj->mi", Rp, ch.X) + np.where(hub[:, None], d_h, d[L])
-            vel = _cross(np.where(hub[:, None], w_h, w[L]), x) + np.where(hub[:, None], v_h, v[L])
-            span = Rp @ ch.span
-            t = ch.tangent - (span @ ch.tangent)[:, None] * span
-            t /= np.linalg.norm(t, axis=1)[:, None]
-            n = _cross(span, t)
-            chord = np.einsum("mij,mj->mi", Rp, ch.chord)
-            V = vel - self.v_air
-            theta = np.arctan2(np.einsum("mi,mi->m", chord, n), np.einsum("mi,mi->m", chord, t))
-            s = airloads.section_loads(np.einsum("mi,mi->m", V, t), np.einsum("mi,mi->m", V, n), theta,
-                                       lift_slope=ch.lift_slope, drag_coefficient=ch.drag,
-                                       half_rho_chord=ch.half_rho_chord)
-            forces.append(ch.weight[:, None] * (s.normal[:, None] * n - s.tangential[:, None] * t))
-            kin.append((x, a, c, hub, L))
-        return forces, kin, trunk
+        chains, parts = [], []
+        for k, ch in enumerate(self.chains):
+            st = self._chain_state(ch, trunk[int(self.parent[ch.joints[0]])][:4], q, qd)
+            st["F"] = self._loads(ch, st["x"], st["vel"], st["span"], st["chord"], slice(None))
+            chains.append(st)
+            parts.append(self._generalized(k, st["x"], st["F"], st["a"], st["c"]))
+        hub = self._hub_lever(trunk)
+        return {"q": q.copy(), "qd": qd.copy(), "hub": hub, "chains": chains, "parts": parts,
+                "out": self._assemble(hub, parts)}
+
+    def _hub_lever(self, trunk: dict) -> tuple[np.ndarray, np.ndarray]:
+        """For the joints on the hub's path: Q = A N + B F from the blades' total force F and moment N about
+        the origin (revolute: a . (N - c x F), prismatic: a . F)."""
+        A = np.array([trunk[i][4] for i in self.hub_path]).reshape(-1, 3)
+        C = np.array([trunk[i][5] for i in self.hub_path]).reshape(-1, 3)
+        rev = self.revolute[self.hub_path][:, None]
+        return np.where(rev, A, 0.0), np.where(rev, -_cross(A, C), A)  # a . (c x F) = F . (a x c)
+
+    def _assemble(self, hub: tuple[np.ndarray, np.ndarray], parts: list) -> np.ndarray:
+        out = np.zeros(self.n)
+        F_hub, N_hub = np.zeros(3), np.zeros(3)
+        for ch, (Q, F, N) in zip(self.chains, parts):
+            out[ch.joints] = Q
+            F_hub += F
+            N_hub += N
+        out[self.hub_path] = hub[0] @ N_hub + hub[1] @ F_hub
+        return out
+
+    def _one_joint(self, base: dict, g: int, dq: float, dqd: float) -> np.ndarray:
+        """The joint forces when only blade joint g moved from the base state by dq (position) or dqd
+        (velocity): the links outboard of it move rigidly, so only their points are re-evaluated."""
+        k = self.chain_of[g]
+        ch, st = self.chains[k], base["chains"][k]
+        p = int(np.flatnonzero(ch.joints == g)[0])
+        sel = slice(int(ch.first[p]), len(ch.link))
+        a_p, c_p = st["a"][p], st["c"][p]
+        x, vel, span, chord = st["x"][sel], st["vel"][sel], st["span"][sel], st["chord"][sel]
+        a, c = st["a"], st["c"]
+        if dq != 0.0:
+            if ch.revolute[p]:
+                G = _rodrigues(a_p[None], np.array([dq]))[0]
+                x_new = (x - c_p) @ G.T + c_p
+                c = np.concatenate([c[: p + 1], (c[p + 1:] - c_p) @ G.T + c_p])
+                a = np.concatenate([a[: p + 1], a[p + 1:] @ G.T])
+            else:
+                G = np.eye(3)
+                x_new = x + dq * a_p
+                c = np.concatenate([c[: p + 1], c[p + 1:] + dq * a_p])
+            w_p, v_p = st["w"][p], st["v"][p]
+            vel = _cross(w_p, x_new) + v_p + (vel - _cross(w_p, x) - v_p) @ G.T
+            x, span, chord = x_new, span @ G.T, chord @ G.T
+        else:
+            vel = vel + (dqd * _cross(a_p, x - c_p) if ch.revolute[p] else dqd * a_p)
+        F = st["F"].copy()
+        F[sel] = self._loads(ch, x, vel, span, chord, sel)
+        xs = st["x"].copy()
+        xs[sel] = x
+        parts = list(base["parts"])
+        parts[k] = self._generalized(k, xs, F, a, c)
+        return self._assemble(base["hub"], parts)
 
     def __call__(self, mbs: object, t: float, item: int, q: object, q_t: object) -> np.ndarray:
-        """Generalized airloads on every joint (the forceUserFunction)."""
-        out = np.zeros(self.n)
+        """Generalized airloads on every joint (the forceUserFunction).
+
+        Exudyn's numerical Jacobian moves one coordinate at a time from the state it linearizes at, so that
+        state is kept: a call that differs from it in one blade joint re-evaluates only the points outboard
+        of that joint (:meth:`_one_joint`, the same nonlinear airloads), one that differs in a trunk joint
+        off the hub's path returns its forces; any other call is evaluated in full and becomes the kept state.
+        """
         if not self.chains:
-            return out
-        forces, kin, trunk = self.point_forces(np.asarray(q, dtype=float), np.asarray(q_t, dtype=float))
-        F_hub, N_hub = np.zeros(3), np.zeros(3)
-        for k, (ch, F, (x, a, c, hub, L)) in enumerate(zip(self.chains, forces, kin)):
-            if self.reference_forces is not None:
-                F = F - self.reference_forces[k]
-            n = len(ch.joints)
-            on_chain = ~hub
-            F_link, N_link = np.zeros((n, 3)), np.zeros((n, 3))
-            np.add.at(F_link, L[on_chain], F[on_chain])
-            np.add.at(N_link, L[on_chain], _cross(x[on_chain], F[on_chain]))
-            F_sub = np.cumsum(F_link[::-1], axis=0)[::-1]
-            N_sub = np.cumsum(N_link[::-1], axis=0)[::-1]
-            out[ch.joints] = np.where(ch.revolute, np.einsum("ni,ni->n", a, N_sub - _cross(c, F_sub)),
-                                      np.einsum("ni,ni->n", a, F_sub))
-            F_hub += F.sum(axis=0)
-            N_hub += _cross(x, F).sum(axis=0)
-        for i in self.hub_path:
-            _, _, _, _, a, c = trunk[i]
-            out[i] = a @ (N_hub - _cross(c, F_hub)) if self.revolute[i] else a @ F_hub
-        return out
+            return np.zeros(self.n)
+        q, qd = np.asarray(q, dtype=float), np.asarray(q_t, dtype=float)
+        base = self._base
+        if base is not None:
+            moved, spun = np.flatnonzero(q != base["q"]), np.flatnonzero(qd != base["qd"])
+            if len(moved) + len(spun) == 0:
+                return base["out"].copy()
+            if len(moved) + len(spun) == 1:
+                g = int(moved[0]) if len(moved) else int(spun[0])
+                if g in self.chain_of:
+                    return self._one_joint(base, g, q[g] - base["q"][g], qd[g] - base["qd"][g])
+                if g not in self.hub_path:
+                    return base["out"].copy()
+                return self._evaluate(q, qd)["out"]
+        self._base = self._evaluate(q, qd)
+        return self._base["out"].copy()
 
 
 @dataclass(frozen=True)
