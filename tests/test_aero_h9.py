@@ -25,27 +25,25 @@ def test_no_aero_section_no_airloads():
     assert "aero" not in system.meta
 
 
-def test_thrust_turns_with_the_disc(model):
-    """A static rigid tilt of the fuselage (rotor along) changes no angle of attack but turns the thrust:
-    the force on the fuselage DOFs is ~T eta along x for a tilt eta about y, -T eta along y for one about x,
-    and nothing along z; a shift of the fuselage changes nothing. Exactly: the radial half is the normal
-    force F_n0 turning with the span axis, the in-plane half dF_t = L rx the lift L = F_n0 + D phi (the
-    small-angle theory is not rotation-invariant at the order of the profile drag's share D phi), so the
-    force is (T + T_L) / 2 with T_L the thrust without profile drag (4.5e-4 more than T here)."""
-    from dataclasses import replace
-
-    from h9.airloads import blade_thrust
-
+def test_static_hub_motion_carries_the_airloads_along(model):
+    """The trimmed airloads move with the hub: K_a has no fixed-frame columns (a static displacement or tilt of
+    fuselage, suspension or hub changes no airload), while the blade columns couple back to the hub."""
     _, Ka = model.aero_forms(0.3)
-    thrust = model.air.trim.thrust_n
-    v = model.air.trim.inflow_m_s(model.omega, 8.0)
-    lift = sum(blade_thrust(replace(b, drag_coefficient=0.0), model.omega, v)[0] for b in model.air.lifting)
-    assert thrust > 1e5 and 0 < lift / thrust - 1 < 2e-3
-    x, y, z, rx, ry = (model.system(0.3).index(f"fus.{a}") for a in ("x", "y", "z", "rx", "ry"))
-    assert -Ka[x, ry] == pytest.approx((thrust + lift) / 2, rel=1e-9)
-    assert Ka[y, rx] == pytest.approx((thrust + lift) / 2, rel=1e-9)
-    assert abs(Ka[z, rx]) + abs(Ka[z, ry]) < 1e-9 * thrust
-    assert np.max(np.abs(Ka[:, [x, y, z]])) < 1e-9 * thrust
+    assert not np.any(Ka[:, :12])
+    assert np.max(np.abs(Ka[:12, 12:])) > 1e3
+
+
+def test_roll_rate_damping_of_the_held_rotor(model):
+    """Hub rolling at a rate p about x with the blades held: U_P = x sin(psi) p on every blade, so
+    D[rx, rx] = (N/2) (rho c/2) Omega [a int_0^{B R} x^3 dx + cd0 int_0^R x^3 dx] (sin^2 averaged over N >= 3
+    blades), about the hub, the origin of fus.rx; and the same about y."""
+    cfg = model.cfg
+    Da, _ = model.aero_forms(0.7)
+    rx, ry = (model.system(0.7).index(f"fus.{a}") for a in ("rx", "ry"))
+    a, cd0, B, R = cfg.aero.lift_slope_per_rad, cfg.aero.drag_coefficient, cfg.aero.tip_loss, cfg.blade.length_m
+    closed = 5 / 2 * 0.5 * cfg.aero.air_density_kg_m3 * cfg.blade.width_m * model.omega * (a * B**4 + cd0) * R**4 / 4
+    assert Da[rx, rx] == pytest.approx(closed, rel=1e-12)
+    assert Da[ry, ry] == pytest.approx(closed, rel=1e-12)
 
 
 def test_heave_damping_is_the_thrust_derivative(model):

@@ -12,7 +12,12 @@ split at the root cutout, the pitch bearing and B R), from
   projected normal to it, e_n = e_x' x e_t; U_T = V . e_t, U_P = V . e_n (the spanwise component is
   ignored);
 * the pitch theta = angle of the link's current chord from e_t towards e_n (collective, elastic twist,
-  delta3 and hub rotations all turn the chord).
+  delta3 and the blade's joints turn the chord).
+
+The trunk (fuselage, suspension, hub: every joint of no blade) enters with its velocities only; its
+positions are held at the reference in the airloads: a static displacement or tilt of the hub carries
+the trimmed airloads along (their balance by the trim moves with the fuselage), as on the FEM side
+(:mod:`h9.structure.aero`).
 
 The force F_n e_n - F_t e_t at the current point x contributes a_j . ((x - c_j) x F) to a revolute joint j
 (axis a_j through c_j, current) and a_j . F to a prismatic one, for every joint on its path to the root.
@@ -139,6 +144,7 @@ class TreeAirloads:
         blades = sorted({j.blade for j in joints if j.blade >= 0})
         self.chains = [_blade_chain(joints, k, lifting[k], frames[k], centre) for k in blades]
         self.trunk = [i for i, j in enumerate(joints) if j.blade < 0]
+        self.is_trunk = np.array([j.blade < 0 for j in joints])
         self.parent = np.array([j.parent for j in joints])
         self.revolute = np.array([j.kind == "R" for j in joints])
         self.axes = np.array([j.axis_vector for j in joints])
@@ -239,8 +245,9 @@ class TreeAirloads:
         return Q, Fc[0], Nc[0]
 
     def _evaluate(self, q: np.ndarray, qd: np.ndarray) -> dict:
-        """Everything at (q, q'): trunk kinematics, chain states and forces, the joint forces ``out``."""
-        trunk = self._trunk_kinematics(q, qd)
+        """Everything at (q, q'): trunk kinematics (trunk positions at the reference, module docstring), chain
+        states and forces, the joint forces ``out``."""
+        trunk = self._trunk_kinematics(np.where(self.is_trunk, 0.0, q), qd)
         chains, parts = [], []
         for k, ch in enumerate(self.chains):
             st = self._chain_state(ch, trunk[int(self.parent[ch.joints[0]])][:4], q, qd)
@@ -307,8 +314,9 @@ class TreeAirloads:
 
         Exudyn's numerical Jacobian moves one coordinate at a time from the state it linearizes at, so that
         state is kept: a call that differs from it in one blade joint re-evaluates only the points outboard
-        of that joint (:meth:`_one_joint`, the same nonlinear airloads), one that differs in a trunk joint
-        off the hub's path returns its forces; any other call is evaluated in full and becomes the kept state.
+        of that joint (:meth:`_one_joint`, the same nonlinear airloads), one that differs in a trunk position
+        or in a joint off the hub's path returns its forces; any other call is evaluated in full and becomes
+        the kept state.
         """
         if not self.chains:
             return np.zeros(self.n)
@@ -322,7 +330,7 @@ class TreeAirloads:
                 g = int(moved[0]) if len(moved) else int(spun[0])
                 if g in self.chain_of:
                     return self._one_joint(base, g, q[g] - base["q"][g], qd[g] - base["qd"][g])
-                if g not in self.hub_path:
+                if len(moved) or g not in self.hub_path:  # a trunk position, or a joint off the hub's path
                     return base["out"].copy()
                 return self._evaluate(q, qd)["out"]
         self._base = self._evaluate(q, qd)

@@ -21,8 +21,14 @@ through dF_x; both are needed for the thrust to stay normal to the disc.
 * Blades on a fixed hub: u_full = T q, so D += T^T C_a T, K += T^T K_a T.
 * The helicopter: u_full = P(t) q_f + T q_b = Q z (:mod:`h9.structure.helicopter`, Q = [P, T], P the hub's
   rigid field in the blade frame), so u_full' = Q z' + Q' z with Q' = [P', 0] and Q^T f gives
-  D_a = Q^T C_a Q, K_a = Q^T (C_a Q' + K_a Q), periodic like the kinetic coupling forms
-  (:func:`coupled_blocks`).
+  D_a = Q^T C_a Q and K_a = Q^T K_a T on the blade columns, periodic like the kinetic coupling forms
+  (:func:`coupled_blocks`). The fixed-frame columns of K_a are zero: a static displacement or tilt of the
+  hub (q_f held, q_b = 0) leaves the airloads as they are, turned with the hub. The steady airloads are
+  taken as balanced by the trim, by loads that move with the fuselage (weight and anti-torque in a trimmed
+  hover), so their turning with a tilted hub is balanced too. (Linearized without that balance, the
+  steady thrust turning with the hub but acting at the undisplaced point, Q^T (C_a P' + K_a P) would give
+  the free body spurious moments of -T h about any point at height h below the hub, real eigenvalues up
+  to 5 1/s.) The hub's velocities, translation and rotation rates, enter in full through D_a.
 
 Neglected (docs/aero.md measures it): the static deflection under the steady airloads (coning, lag, twist;
 the linearization is about the undeformed state) and the work of the steady airloads on second-order
@@ -154,14 +160,11 @@ def static_deflection(bm: BladeMatrices, ba: BladeAirloads, D_K: tuple[np.ndarra
             "tip_twist_deg": math.degrees(at("rx"))}
 
 
-def coupled_blocks(ba: BladeAirloads, P: np.ndarray, Pd: np.ndarray,
-                   T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """One blade's aerodynamic D, K in the helicopter's z = [q_f, q_b] (module docstring), as the fixed-frame
-    rows (D_f, K_f: 12 x (12 + nb)) and the blade rows' fixed columns (D_bf, K_bf: nb x 12), plus the constant
-    blade block (D_bb, K_bb)."""
-    CaP, CaT = ba.Ca @ P, ba.Ca @ T
-    KaP_CaPd = ba.Ka @ P + ba.Ca @ Pd
-    KaT = ba.Ka @ T
+def coupled_blocks(ba: BladeAirloads, P: np.ndarray, T: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One blade's aerodynamic D, K in the helicopter's z = [q_f, q_b] (module docstring): the fixed-frame
+    rows D_f (12 x (12 + nb)) and K_fb (12 x nb, blade columns), the blade rows' fixed columns D_bf
+    (nb x 12) and the constant blade block (D_bb, K_bb); K has no fixed-frame columns."""
+    CaP, CaT, KaT = ba.Ca @ P, ba.Ca @ T, ba.Ka @ T
     D_f = np.hstack([P.T @ CaP, P.T @ CaT])
-    K_f = np.hstack([P.T @ KaP_CaPd, P.T @ KaT])
-    return D_f, K_f, T.T @ CaP, T.T @ KaP_CaPd, T.T @ CaT, T.T @ KaT
+    return D_f, P.T @ KaT, T.T @ CaP, T.T @ CaT, T.T @ KaT

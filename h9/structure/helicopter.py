@@ -38,8 +38,8 @@ diagonal blocks, as the suspension dampers do on the suspension DOFs (docs/dampi
 
 Aerodynamics (``[aero]``, docs/aero.md): every blade's linearized strip-theory airloads
 (:mod:`h9.structure.aero`) act on its full displacement u = P q_f + T q_b, so the hub motion enters the
-section velocities; they add Q^T C_a Q to D and Q^T (C_a Q' + K_a Q) to K (``aero_forms``), periodic like
-the coupling forms.
+section velocities; they add Q^T C_a Q to D and Q^T K_a T (blade columns only: a static hub displacement
+carries the trimmed airloads along) to K (``aero_forms``), periodic like the coupling forms.
 """
 
 from __future__ import annotations
@@ -277,8 +277,8 @@ class HelicopterModel:
         return P, Pd
 
     def aero_forms(self, psi1: float) -> tuple[np.ndarray, np.ndarray]:
-        """The airloads' D_a, K_a (n x n) with blade 1 at psi1: Q^T C_a Q and Q^T (C_a Q' + K_a Q), Q = [P, T]
-        (:mod:`h9.structure.aero`); zero without ``[aero]``."""
+        """The airloads' D_a, K_a (n x n) with blade 1 at psi1: Q^T C_a Q and Q^T K_a T on the blade columns,
+        Q = [P, T] (:mod:`h9.structure.aero`: no fixed-frame columns in K_a); zero without ``[aero]``."""
         n = self.n
         Da, Ka = np.zeros((n, n)), np.zeros((n, n))
         if self.air is None:
@@ -286,15 +286,13 @@ class HelicopterModel:
         wz = self.omega * skew(np.array([0.0, 0.0, 1.0]))
         f = slice(0, NF)
         for k, (bf, ba) in enumerate(zip(self._forms, self.air.blades)):
-            P, Pd = self._rigid_field(bf.fields, _rz(psi1 + 2.0 * math.pi * k / self.n_blades).T, wz)
+            P, _ = self._rigid_field(bf.fields, _rz(psi1 + 2.0 * math.pi * k / self.n_blades).T, wz)
             b = self._blade_slice(k)
-            D_f, K_f, D_bf, K_bf, D_bb, K_bb = coupled_blocks(ba, P, Pd, bf.bm.T)
+            D_f, K_fb, D_bf, D_bb, K_bb = coupled_blocks(ba, P, bf.bm.T)
             Da[f, f] += D_f[:, :NF]
-            Ka[f, f] += K_f[:, :NF]
             Da[f, b] += D_f[:, NF:]
-            Ka[f, b] += K_f[:, NF:]
+            Ka[f, b] += K_fb
             Da[b, f] += D_bf
-            Ka[b, f] += K_bf
             Da[b, b] += D_bb
             Ka[b, b] += K_bb
         return Da, Ka
