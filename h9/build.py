@@ -6,7 +6,7 @@ import math
 from dataclasses import replace
 from typing import Literal
 
-from h9.config import ModelConfig
+from h9.config import ConfigError, ModelConfig
 from h9.linear import LinearSystem
 
 Method = Literal["fem", "mbs", "fembs"]
@@ -25,6 +25,9 @@ def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> 
     elif method == "mbs":
         from h9.mbs.assembly import linear_system as build
     elif method == "fembs":
+        if cfg.aero is not None:  # not a silent vacuum answer
+            raise ConfigError("the FEMBS side has no aerodynamics yet; use --method fem or mbs", file=cfg.source,
+                              key="aero")
         from h9.fembs.assembly import linear_system as build
     else:
         raise ValueError(f"unknown method {method!r}; use one of {METHODS}")

@@ -184,3 +184,11 @@ def test_h9_rotor_turned_by_a_blade_spacing_has_the_same_eigenvalues(h9_systems)
     turned = linear_system(cfg.replace(**{"rotor.azimuth_deg": 36.0}), 6.0, "fembs")
     f0, f36 = (solve(s, 60).frequency_hz for s in (systems["fembs"], turned))
     assert f36 == pytest.approx(f0, rel=1e-7, abs=1e-6)
+
+
+def test_fembs_refuses_aerodynamics_instead_of_ignoring_them(capsys) -> None:
+    from h9.cli import main
+
+    code = main(["modes", "blade_articulated", "--method", "fembs", "--set", "aero.inflow=momentum"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "aero" in err and "FEMBS" in err
