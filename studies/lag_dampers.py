@@ -51,12 +51,21 @@ GR_DAMPERS = (0, 1000, 2000, 3000, 4000, 6000, 8000, 10000, 12500, 15000, 20000,
 GR_SPEEDS = (1.0, 60.0, 0.5)
 """rad/s: start, stop, step of the scan; edges refined to 1e-3 rad/s."""
 
-H9_DAMPERS = (0, 2000, 5000, 10000, 20000, 40000)
-"""N m s/rad per blade for the H9 (the paper's blade: lag-hinge inertia about 1400 kg m^2)."""
-H9_SUSPENSION_ZETA = (0.0, 0.02, 0.05, 0.1)
+H9_DAMPERS = (0, 5000, 10000, 20000, 40000)
+"""N m s/rad per blade for the H9 (the paper's blade: lag-hinge inertia 4200 kg m^2, nu = 0.32, so at 6 Hz
+zeta_lag = c / (2 I nu Omega) is 0.05 per 5000 N m s/rad)."""
+H9_SUSPENSION_ZETA = (0.02, 0.05, 0.1)
+"""Suspension damping ratios alone (no lag dampers)."""
+H9_WITH_SUSPENSION = 0.05
+"""The suspension damping ratio of the combined cases (lag dampers + suspension, all in and one out)."""
+H9_ONE_OUT = (20000,)
+"""Lag-damper sizes of the one-damper-out cases (Floquet: about 13 s a speed)."""
 H9_SPEEDS_HZ = np.round(np.arange(0.5, 8.0 + 1e-9, 0.25), 6)
-H9_BLADE_MODES = 6
-"""R: hub-fixed blade modes per blade (lag_dampers_h9_reduction.md)."""
+H9_BLADE_MODES = 4
+"""R: hub-fixed blade modes per blade. lag_dampers_h9_reduction.md: the 6 Hz growth rate with R = 4 is 3e-3
+(all in) and 2e-3 (one out) from its converged value; R = 6 costs 3.5 times as much Floquet time."""
+H9_ONE_OUT_FROM_HZ = 2.5
+"""Floquet's steps grow with the period (steps = T max|lambda| / 0.5): below this a point costs minutes."""
 
 
 # ---- ground-resonance model -----------------------------------------------------------------------------------
@@ -171,9 +180,11 @@ def h9_point(damper: float, one_out: bool, suspension_zeta: float, speed_hz: flo
 
 def h9_cases() -> list[tuple[str, float, bool, float]]:
     """(case name, damper, one out, suspension zeta)."""
+    z = H9_WITH_SUSPENSION
     cases = [(f"lag dampers {d:g}", float(d), False, 0.0) for d in H9_DAMPERS]
-    cases += [(f"lag dampers {d:g}, one out", float(d), True, 0.0) for d in H9_DAMPERS if d > 0]
-    cases += [(f"suspension zeta {z:g}", 0.0, False, float(z)) for z in H9_SUSPENSION_ZETA if z > 0]
+    cases += [(f"lag dampers {d:g} + suspension {z:g}", float(d), False, z) for d in H9_DAMPERS]
+    cases += [(f"lag dampers {d:g} + suspension {z:g}, one out", float(d), True, z) for d in H9_ONE_OUT]
+    cases += [(f"suspension {zs:g} only", 0.0, False, float(zs)) for zs in H9_SUSPENSION_ZETA if zs != z]
     return cases
 
 
@@ -181,7 +192,7 @@ def h9(jobs: int) -> None:
     t0 = time.perf_counter()
     reduction_check()
     cases = h9_cases()
-    tasks = [(c, s) for c in cases for s in H9_SPEEDS_HZ]
+    tasks = [(c, s) for c in cases for s in H9_SPEEDS_HZ if not c[2] or s >= H9_ONE_OUT_FROM_HZ - 1e-9]
     with ProcessPoolExecutor(jobs) as pool:
         results = list(pool.map(h9_point, *zip(*[(c[1], c[2], c[3], s, H9_BLADE_MODES) for c, s in tasks])))
     rows = [{"case": c[0], "damper_nms_rad": c[1], "one_out": c[2], "suspension_zeta": c[3], "speed_hz": s,
@@ -197,7 +208,8 @@ def h9(jobs: int) -> None:
           f"models/h9.toml (soft suspension), FEM side, blades reduced to R = {H9_BLADE_MODES} hub-fixed modes each "
           "(lag_dampers_h9_reduction.md); rotor speed "
           f"{H9_SPEEDS_HZ[0]:g}..{H9_SPEEDS_HZ[-1]:g} Hz every {H9_SPEEDS_HZ[1] - H9_SPEEDS_HZ[0]:g} Hz. "
-          "All dampers in: MBC (exact); one of the five out (blade 5): Floquet. Unstable: max Re lambda > "
+          "All dampers in: MBC (exact); one of the five out (blade 5): Floquet, from "
+          f"{H9_ONE_OUT_FROM_HZ:g} Hz (below, a Floquet point costs minutes). Unstable: max Re lambda > "
           f"{GROWTH_TOL} 1/s among the modes above {FREE_BODY_HZ} Hz; bands are the sampled speeds "
           "where it holds.", "",
           "| case | analysis | unstable speeds (Hz) | peak max Re lambda (1/s) | at (Hz) | least stable mode at 6 Hz |",
@@ -228,42 +240,52 @@ def sampled_bands(speeds: Sequence[float]) -> str:
 
 
 def h9_figure(rows: list[dict], cases: list[tuple], path: Path) -> None:
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5), sharey=True)
-    groups = [("all dampers in (MBC)", lambda c: not c[2] and c[3] == 0.0),
-              ("one damper out (Floquet)", lambda c: c[2]),
-              ("suspension damping only (MBC)", lambda c: c[3] > 0 or (c[1] == 0.0 and not c[2]))]
+    fig, axes = plt.subplots(1, 3, figsize=(17, 5.5), sharey=True)
+    z = H9_WITH_SUSPENSION
+    groups = [("lag dampers alone (MBC)", lambda c: c[3] == 0.0),
+              (f"lag dampers + suspension damping {z:g}: all in (MBC, solid), one out (Floquet, dashed)",
+               lambda c: c[3] == z and c[1] > 0),
+              ("suspension damping alone (MBC)", lambda c: c[1] == 0.0)]
     for ax, (title, pick) in zip(axes, groups):
         sel = [c for c in cases if pick(c)]
-        colors = plt.cm.viridis(np.linspace(0, 0.9, len(sel)))
-        for c, color in zip(sel, colors):
+        sizes = sorted({c[1] for c in sel}) if title.startswith("lag") else sorted({c[3] for c in sel})
+        colors = dict(zip(sizes, plt.cm.viridis(np.linspace(0, 0.9, len(sizes)))))
+        for c in sel:
             rs = [r for r in rows if r["case"] == c[0]]
-            ax.plot([r["speed_hz"] for r in rs], [r["max_re_lambda_1_s"] for r in rs], "o-", ms=3, color=color,
-                    label=c[0])
+            color = colors[c[1] if title.startswith("lag") else c[3]]
+            ax.plot([r["speed_hz"] for r in rs], [r["max_re_lambda_1_s"] for r in rs], "--" if c[2] else "-",
+                    marker="x" if c[2] else "o", ms=3, color=color, label=c[0])
         ax.axhline(0.0, color="k", lw=0.8)
         ax.axhline(GROWTH_TOL, color="k", lw=0.5, ls=":")
-        ax.set_title(title)
+        ax.set_title(title, fontsize=9)
         ax.set_xlabel("main-rotor speed (Hz)")
-        ax.legend(fontsize=8)
-    axes[0].set_ylabel("max Re lambda above 0.2 Hz (1/s)")
-    fig.suptitle(f"Soft H9: exact stability with lag dampers (N m s/rad per blade), R = {H9_BLADE_MODES} blade modes")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel(f"max Re lambda above {FREE_BODY_HZ} Hz (1/s)")
+    fig.suptitle(f"Soft H9: exact stability with lag dampers (N m s/rad per blade) and suspension damping "
+                 f"(ratio), R = {H9_BLADE_MODES} blade modes")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
 
 
-def reduction_check(speed_hz: float = 6.0, damper: float = 5000.0) -> None:
+def reduction_check(speed_hz: float = 6.0, damper: float = 20000.0) -> None:
     """Growth rate of the least stable mode against R: all in (MBC; full system as reference) and one out."""
     lines = ["# Blade-mode count R of the reduced H9 (lag_dampers_h9.md)", "",
-             f"Soft H9 at {speed_hz:g} Hz, lag dampers {damper:g} N m s/rad: the least stable mode above "
+             f"Soft H9 at {speed_hz:g} Hz, lag dampers {damper:g} N m s/rad, no suspension damping (unstable, so "
+             "there is a growth rate to converge): the least stable mode above "
              f"{FREE_BODY_HZ} Hz. All in: MBC of the reduced system against MBC of the full system; one out "
              "(blade 5): Floquet of the reduced system (the full one has too many states for Floquet).", "",
              "| R | all in: max Re lambda (1/s) | frequency (Hz) | one out: max Re lambda (1/s) | frequency (Hz) | "
              "one-out Floquet (s) |", "|---|---|---|---|---|---|"]
-    full = least_stable(linear_system(h9_config(damper), speed_hz), "mbc")
+    z = 0.0  # without suspension damping the rotor is unstable at 6 Hz, both all in and one out: a growth to converge
+    full = least_stable(linear_system(h9_config(damper, False, z), speed_hz), "mbc")
     for r in (2, 4, 6, 8, 10):
-        a = least_stable(reduce(linear_system(h9_config(damper), speed_hz), r), "mbc")
+        a = least_stable(reduce(linear_system(h9_config(damper, False, z), speed_hz), r), "mbc")
+        if r > 6:  # Floquet with more blade modes costs minutes a point (floquet.analyse refuses it)
+            lines.append(f"| {r} | {a[0]:.5f} | {a[1]:.4f} | - | - | - |")
+            continue
         t = time.perf_counter()
-        o = least_stable(reduce(linear_system(h9_config(damper, True), speed_hz), r), "floquet")
+        o = least_stable(reduce(linear_system(h9_config(damper, True, z), speed_hz), r), "floquet")
         lines.append(f"| {r} | {a[0]:.5f} | {a[1]:.4f} | {o[0]:.5f} | {o[1]:.4f} | {time.perf_counter() - t:.1f} |")
     lines.append(f"| full | {full[0]:.5f} | {full[1]:.4f} | - | - | - |")
     (OUT / "lag_dampers_h9_reduction.md").write_text("\n".join(lines) + "\n")
