@@ -6,7 +6,7 @@ import math
 from dataclasses import replace
 from typing import Literal
 
-from h9.config import ConfigError, ModelConfig
+from h9.config import ConfigError, ModelConfig, check_method
 from h9.linear import LinearSystem
 
 Method = Literal["fem", "mbs", "fembs"]
@@ -20,6 +20,7 @@ def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> 
     A rotor system that does not bring its own ``at_azimuth`` gets one that rebuilds the model with
     ``rotor.azimuth_deg`` set (what the Floquet analysis needs).
     """
+    check_method(cfg, method)  # only the FEM side takes section tables, hub radius, tip mass yet
     if method == "fem":
         from h9.structure.assembly import linear_system as build
     elif method == "mbs":

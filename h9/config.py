@@ -4,7 +4,7 @@ All quantities are SI (m, kg, s, N, Pa, rad/s) unless the field name says otherw
 (``*_deg`` in degrees, ``*_hz`` in Hz). Every error raised while reading a model is a
 :class:`ConfigError` naming the file and the dotted key, so the CLI can print one line.
 
-This module imports no other h9 module.
+This module imports no other h9 module but :mod:`h9.bmodes` (file formats; it imports none).
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
+
+from h9 import bmodes
 
 
 class PlausibilityWarning(UserWarning):
@@ -91,23 +93,58 @@ blades have 32 elements, 64 segments)."""
 # --------------------------------------------------------------------------------------------------
 
 
+SECTION_COLUMNS = ("sec_loc", "str_tw", "tw_iner", "mass_den", "flp_iner", "edge_iner", "flp_stff", "edge_stff",
+                   "tor_stff", "axial_stff", "cg_offst", "sc_offst", "tc_offst")
+"""Columns of a section table, as in NREL BModes' section-property file."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class SectionStation:
+    """One station of a section table (BModes' columns and units). Between stations every property is
+    interpolated linearly in ``sec_loc``."""
+
+    sec_loc: float = _nonneg(doc="span station, normalised: 0 at hub_radius_m, 1 at the tip")
+    str_tw: float = _any(0.0, doc="structural twist (deg): principal bending axes, nose up like pitch")
+    tw_iner: float = _any(0.0, doc="inertial twist (deg): principal axes of the section's mass inertia")
+    mass_den: float = _positive(doc="mass per length (kg/m)")
+    flp_iner: float = _nonneg(doc="flap mass moment of inertia per length, about the chord axis (kg m)")
+    edge_iner: float = _nonneg(doc="edge (lag) mass moment of inertia per length (kg m)")
+    flp_stff: float = _positive(doc="flap bending stiffness EI_flap (N m^2)")
+    edge_stff: float = _positive(doc="edge (lag) bending stiffness EI_lag (N m^2)")
+    tor_stff: float = _positive(doc="torsion stiffness GJ (N m^2)")
+    axial_stff: float = _positive(doc="axial stiffness EA (N)")
+    cg_offst: float = _any(0.0, doc="mass-centre offset from the reference axis along the chord (m)")
+    sc_offst: float = _any(0.0, doc="shear-centre offset (m)")
+    tc_offst: float = _any(0.0, doc="tension-centre offset (m)")
+
+    OFFSETS: typing.ClassVar[tuple[str, ...]] = ("cg_offst", "sc_offst", "tc_offst")
+
+
+RECTANGLE_KEYS = ("width_m", "thickness_m", "youngs_modulus_pa", "shear_modulus_pa", "density_kg_m3",
+                  "torsion_factor")
+"""The homogeneous rectangle's keys: all required without a section table, refused with one."""
+
+
 @dataclass(frozen=True)
 class BladeConfig:
-    """Elastic blade: a homogeneous rectangular beam along the rotor radius (paper Table 2).
+    """Elastic blade along the rotor radius: a homogeneous rectangular beam (paper Table 2) or, with
+    ``section`` (inline ``[[blade.section]]``) or ``sections_file`` (a BModes section-property file,
+    relative to the model file), a beam with the stations' properties interpolated linearly.
 
     Positions are radial distances from the rotation axis in m. A hinge or bearing set to
-    ``None`` (left out of the file) is absent; a blade without hinges is clamped at x = 0.
+    ``None`` (left out of the file) is absent; a blade without hinges is clamped at x = hub_radius_m
+    (0 by default: on the rotation axis), rigid inboard of it.
     In a model file every number but those in :attr:`COMMON` may be a list with one value per
     blade (:attr:`ModelConfig.blades`).
     """
 
     length_m: float = _positive(doc="radius of the blade tip from the rotation axis")
-    width_m: float = _positive(doc="chord b")
-    thickness_m: float = _positive(doc="thickness t")
-    youngs_modulus_pa: float = _positive()
-    shear_modulus_pa: float = _positive()
-    density_kg_m3: float = _positive()
-    torsion_factor: float = _positive(doc="Prandtl's factor eta in J = eta b t^3 / 3")
+    width_m: float | None = _positive(None, doc="chord b")
+    thickness_m: float | None = _positive(None, doc="thickness t")
+    youngs_modulus_pa: float | None = _positive(None)
+    shear_modulus_pa: float | None = _positive(None)
+    density_kg_m3: float | None = _positive(None)
+    torsion_factor: float | None = _positive(None, doc="Prandtl's factor eta in J = eta b t^3 / 3")
     root_stiffness_factor: float = _positive(1.0, doc="EA, EI, GJ multiplier for x < root_stiff_end_m")
     root_stiff_end_m: float = _nonneg(0.0, doc="outer end of the stiffened root")
     flap_hinge_m: float | None = _nonneg(None, doc="flap hinge (axis skewed by delta3 in the rotor plane)")
@@ -135,14 +172,26 @@ class BladeConfig:
         doc="stiffness-proportional structural damping D = beta K_elastic, beta fixed so that the blade's "
         "first non-rotating elastic flap mode has this damping ratio",
     )
+    section: tuple[SectionStation, ...] = _any((), doc="section table (stations by sec_loc) instead of the rectangle")
+    sections_file: str | None = _any(None, doc="BModes section-property file (relative to the model file); "
+                                     "fills ``section``")
+    hub_radius_m: float = _nonneg(0.0, doc="radius of the blade root clamp; the blade is rigid inboard")
+    tip_mass_kg: float = _nonneg(0.0, doc="point mass at the blade tip")
+    tip_inertia_kg_m2: Vec3 = _nonneg((0.0, 0.0, 0.0), doc="tip mass moments of inertia about its centre: "
+                                      "torsion (x), flap (about the chord), lag; turned with pitch and tw_iner")
 
     COMMON: typing.ClassVar[frozenset[str]] = frozenset({
         "length_m", "root_stiff_end_m", "flap_hinge_m", "lag_hinge_m", "pitch_bearing_m", "n_elements",
-        "n_segments", "tension", "chain_torsion", "n_modes", "geometric_stiffening"})
+        "n_segments", "tension", "chain_torsion", "n_modes", "geometric_stiffening", "hub_radius_m"})
     """Fields that cannot vary per blade (:data:`PER_BLADE_SECTIONS`)."""
     COMMON_REASON: typing.ClassVar[str] = (
-        "the blade layout (length, hinges, bearing, stiff-root end, mesh, tension and torsion models) is "
+        "the blade layout (length, hub radius, hinges, bearing, stiff-root end, mesh, tension and torsion models) is "
         "common to all blades, so that every blade has the same DOFs")
+
+    @property
+    def tabulated(self) -> bool:
+        """Given by a section table, not by the homogeneous rectangle."""
+        return bool(self.section)
 
     @property
     def area_m2(self) -> float:
@@ -172,6 +221,7 @@ class BladeConfig:
         return self.torsion_factor * self.width_m * self.thickness_m**3 / 3.0
 
     def validate(self, file: str | None) -> None:
+        self._validate_sections(file)
         joints = [
             ("blade.flap_hinge_m", self.flap_hinge_m),
             ("blade.lag_hinge_m", self.lag_hinge_m),
@@ -181,9 +231,10 @@ class BladeConfig:
         for key, x in joints:
             if x is None:
                 continue
-            if not 0.0 < x < self.length_m:
+            if not self.hub_radius_m < x < self.length_m:
                 raise ConfigError(
-                    f"must lie inside the blade (0 < x < length_m = {self.length_m:g} m), got {x:g}",
+                    f"must lie inside the blade ({self.hub_radius_m:g} < x < length_m = {self.length_m:g} m), "
+                    f"got {x:g}",
                     file=file,
                     key=key,
                 )
@@ -207,6 +258,9 @@ class BladeConfig:
         if self.structural_damping_ratio >= 1.0:
             raise ConfigError(f"must be below 1 (a damping ratio; 0.01-0.05 is usual), got "
                               f"{self.structural_damping_ratio:g}", file=file, key="blade.structural_damping_ratio")
+        if self.hub_radius_m >= self.length_m:
+            raise ConfigError(f"must be shorter than the blade ({self.length_m:g} m), got {self.hub_radius_m:g}",
+                              file=file, key="blade.hub_radius_m")
         if self.root_stiff_end_m >= self.length_m:
             raise ConfigError(
                 f"must be shorter than the blade ({self.length_m:g} m), got {self.root_stiff_end_m:g}",
@@ -229,14 +283,36 @@ class BladeConfig:
                 key="blade.n_elements",
             )
 
+    def _validate_sections(self, file: str | None) -> None:
+        """Either the whole rectangle or a section table; a table runs from sec_loc 0 to 1, increasing."""
+        if not self.tabulated:
+            for key in RECTANGLE_KEYS:
+                if getattr(self, key) is None:
+                    raise ConfigError("is required but missing", file=file, key=f"blade.{key}")
+            return
+        given = [key for key in RECTANGLE_KEYS if getattr(self, key) is not None]
+        if given:
+            raise ConfigError(f"the blade has a section table; the rectangle's keys ({', '.join(given)}) do not "
+                              "apply: give one or the other", file=file, key=f"blade.{given[0]}")
+        locs = [st.sec_loc for st in self.section]
+        if len(locs) < 2 or locs[0] != 0.0 or locs[-1] != 1.0 or any(b <= a for a, b in zip(locs, locs[1:])):
+            raise ConfigError(f"sec_loc must increase from 0 to 1 over at least two stations, got {locs}",
+                              file=file, key="blade.section")
+        for i, st in enumerate(self.section):
+            for name in SectionStation.OFFSETS:
+                if getattr(st, name) != 0.0:
+                    raise ConfigError(f"is {getattr(st, name):g} m: centre offsets (cg_offst, sc_offst, tc_offst) "
+                                      "are not modelled yet; only 0 is accepted", file=file,
+                                      key=f"blade.section[{i}].{name}")
+
     @property
     def breakpoints_m(self) -> list[float]:
         """Radii (m) where the properties or the kinematics change and the FE mesh has a node: root,
         hinges, bearing, stiff-root end (if > 0), tip. Every piece between two of them gets at least one
         element (:func:`h9.structure.blade.mesh`)."""
-        pts = {0.0, self.length_m}
+        pts = {self.hub_radius_m, self.length_m}
         pts.update(x for x in (self.flap_hinge_m, self.lag_hinge_m, self.pitch_bearing_m) if x is not None)
-        if self.root_stiff_end_m > 0:
+        if self.root_stiff_end_m > self.hub_radius_m:
             pts.add(self.root_stiff_end_m)
         return sorted(pts)
 
@@ -559,7 +635,10 @@ def _build_section(cls: type, data: Any, section: str, file: str | None,
                 raise ConfigError("is required but missing", file=file, key=key)
             continue
         raw = data[name]
-        if per_blade is not None and isinstance(raw, list | tuple):
+        if cls is BladeConfig and name in ("section", "sections_file"):
+            kwargs.update(_section_table(data, file))
+            continue
+        if per_blade is not None and isinstance(raw, list | tuple) and typing.get_origin(hints[name]) is not tuple:
             values = _per_blade_values(cls, name, raw, hints[name], key, file)
             for i, v in enumerate(values):
                 _check_sign(v, f.metadata.get("check", "any"), f"{key}[{i}]", file)
@@ -574,13 +653,37 @@ def _build_section(cls: type, data: Any, section: str, file: str | None,
     return obj
 
 
+def _section_table(data: dict[str, Any], file: str | None) -> dict[str, Any]:
+    """``section`` (tuple of :class:`SectionStation`) and ``sections_file`` of a ``[blade]`` table: the inline
+    ``[[blade.section]]`` stations, or those of the BModes file (path relative to the model file)."""
+    if "section" in data and "sections_file" in data:
+        raise ConfigError("give blade.section or blade.sections_file, not both", file=file, key="blade.section")
+    if "sections_file" in data:
+        name = _coerce(data["sections_file"], str, "blade.sections_file", file)
+        path = Path(name) if file is None else Path(file).parent / name
+        try:
+            rows = bmodes.read_section_file(path)
+        except (OSError, ValueError) as err:
+            raise ConfigError(str(err), file=file, key="blade.sections_file") from None
+        source = f"{file}: {name}" if file else name
+        stations = [_build_section(SectionStation, row, f"blade.sections_file row {i + 1}", source)
+                    for i, row in enumerate(rows)]
+        return {"section": tuple(stations), "sections_file": name}
+    raw = data["section"]
+    if not isinstance(raw, list | tuple):
+        raise ConfigError(f"must be an array of tables ([[blade.section]]), got {raw!r}", file=file,
+                          key="blade.section")
+    return {"section": tuple(_build_section(SectionStation, row, f"blade.section[{i}]", file)
+                             for i, row in enumerate(raw))}
+
+
 def _per_blade_values(cls: type, name: str, raw: Sequence[Any], tp: Any, key: str,
                       file: str | None) -> tuple[float, ...]:
     """A per-blade list of numbers (floats), or a ConfigError for a field that is common to all blades."""
     if name in getattr(cls, "COMMON", ()):
         raise ConfigError(f"cannot vary per blade: {cls.COMMON_REASON}; give one value, got {list(raw)!r}",
                           file=file, key=key)
-    if tp is not float:
+    if tp not in (float, float | None):
         raise ConfigError(f"cannot vary per blade (only numbers can); give one value, got {list(raw)!r}",
                           file=file, key=key)
     if not raw:
@@ -632,6 +735,9 @@ def _validate_model(cfg: ModelConfig, file: str | None) -> None:
     if cfg.aero is not None:
         if cfg.blade is None:
             raise ConfigError("[aero] needs elastic blades ([blade])", file=file, key="aero")
+        if any(b.tabulated for b in cfg.blades):
+            raise ConfigError("[aero] takes only the rectangular blade yet (its chord and sections); this blade has "
+                              "a section table", file=file, key="aero")
         radius = cfg.blade.length_m
         if not cfg.aero.root_cutout_m < cfg.aero.tip_loss * radius:
             raise ConfigError(f"must lie inboard of the lifting tip B R = {cfg.aero.tip_loss * radius:g} m, got "
@@ -683,13 +789,14 @@ def resolve_model(path: str | Path) -> Path:
 
 
 def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConfig:
-    """Read a model TOML file (or bundled model name), apply dotted-key overrides and validate.
+    """Read a model TOML file (or bundled model name) or a BModes blade file (``*.bmi``, :mod:`h9.bmodes`),
+    apply dotted-key overrides and validate.
 
     Raises :class:`ConfigError`.
     """
     path = resolve_model(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = _bmi_data(path) if path.suffix.lower() == ".bmi" else tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"TOML syntax error: {err}", file=path) from None
     except UnicodeDecodeError as err:
@@ -704,6 +811,16 @@ def load(path: str | Path, overrides: dict[str, Any] | None = None) -> ModelConf
     for message in implausible(cfg, overrides or {}):
         warnings.warn(message, PlausibilityWarning, stacklevel=2)
     return cfg
+
+
+def _bmi_data(path: Path) -> dict[str, Any]:
+    """The TOML-shaped model dict of a BModes main input file; a ConfigError naming the option it cannot take."""
+    try:
+        return bmodes.bmi_model(path)[0]
+    except bmodes.FormatError as err:
+        raise ConfigError(str(err), file=path, key=err.key) from None
+    except OSError as err:
+        raise ConfigError(f"cannot read the section file: {err}", file=path, key="sec_props_file") from None
 
 
 SPEED_OF_SOUND_M_S = 343.0
@@ -742,7 +859,7 @@ def implausible(cfg: ModelConfig, overrides: dict[str, Any] | None = None) -> li
             note(f"rotor.{name}", f"{deg:g} deg looks like radians ({deg:g} rad = {math.degrees(deg):.1f} deg); "
                                   "the key is in degrees")
     for name in ("youngs_modulus_pa", "shear_modulus_pa"):
-        for pa in sorted({getattr(b, name) for b in cfg.blades})[:1]:
+        for pa in sorted({getattr(b, name) for b in cfg.blades if not b.tabulated})[:1]:
             if pa < MIN_MODULUS_PA:
                 note(f"blade.{name}", f"{pa:g} Pa is softer than any structural material (aluminium 7.2e10 "
                                       "Pa): did you give GPa?")
@@ -756,6 +873,15 @@ def tip_radius_m(cfg: ModelConfig) -> float:
     b = cfg.rigid_blade
     assert b is not None  # a validated model has one of the two
     return b.hinge_offset_m + 2.0 * b.first_moment_kg_m / b.mass_kg
+
+
+def root_tension_n(blade: BladeConfig, omega: float) -> float:
+    """Centrifugal tension (N) at the root of a tabulated blade at omega (rad/s), trapezoidal over the stations."""
+    span = blade.length_m - blade.hub_radius_m
+    x = [blade.hub_radius_m + st.sec_loc * span for st in blade.section]
+    mx = [st.mass_den * xi for st, xi in zip(blade.section, x)]
+    first_moment = sum(0.5 * (a + b) * (x1 - x0) for a, b, x0, x1 in zip(mx, mx[1:], x, x[1:]))
+    return omega**2 * (first_moment + blade.tip_mass_kg * blade.length_m)
 
 
 def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--speed",
@@ -773,6 +899,13 @@ def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--sp
     radius = tip_radius_m(cfg)
     tip = 2.0 * math.pi * n * radius
     for b in cfg.blades:
+        if b.tabulated:
+            strain = root_tension_n(b, 2.0 * math.pi * n) / b.section[0].axial_stff
+            if strain > MAX_CENTRIFUGAL_STRAIN:
+                raise ConfigError(f"cannot turn at {flag} {n:g} Hz: centrifugal strain at the root N / EA = "
+                                  f"{strain:.3g}; above {MAX_CENTRIFUGAL_STRAIN:g} no material is elastic: check the "
+                                  "units", file=cfg.source, key="blade.section")
+            continue
         strain = b.density_kg_m3 * tip**2 / (2.0 * b.youngs_modulus_pa)
         if strain > MAX_CENTRIFUGAL_STRAIN:
             raise ConfigError(f"cannot turn at {flag} {n:g} Hz: centrifugal strain rho (2 pi n R)^2 / (2 E) = "
@@ -784,6 +917,20 @@ def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--sp
         warnings.warn(f"{flag} {n:g} Hz: tip speed 2 pi n R = {tip:.0f} m/s is Mach {mach:.1f} (R = {radius:g} m; "
                       f"real rotors stay below Mach 1): did you give rad/s? ({n:g} rad/s = "
                       f"{n / (2.0 * math.pi):.3g} Hz)", PlausibilityWarning, stacklevel=2)
+
+
+def check_method(cfg: ModelConfig, method: str) -> None:
+    """A ConfigError unless the model side ``method`` can build these blades: only the FEM side (``fem``)
+    takes section tables, a hub radius and tip masses yet; the others would silently use the rectangle."""
+    if method == "fem":
+        return
+    for b in cfg.blades:
+        extras = [k for k, on in (("blade.section", b.tabulated), ("blade.hub_radius_m", b.hub_radius_m > 0),
+                                  ("blade.tip_mass_kg", b.tip_mass_kg > 0)) if on]
+        if extras:
+            raise ConfigError(f"the {method} side takes only the homogeneous rectangular blade clamped on the axis "
+                              "yet (no section table, hub radius or tip mass); use --method fem", file=cfg.source,
+                              key=extras[0])
 
 
 def _merge_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str | None) -> dict[str, Any]:
@@ -820,7 +967,9 @@ def to_dict(cfg: ModelConfig) -> dict[str, Any]:
         if sec is None:
             continue
         out[s] = {k: (list(v) if isinstance(v, tuple) else v) for k, v in dataclasses.asdict(sec).items()
-                  if v is not None}
+                  if v is not None and v != ()}
+        if s == "blade" and sec.sections_file is not None:
+            del out[s]["section"]
     for key, values in cfg.per_blade:
         section, name = key.split(".")
         out[section][name] = list(values)

@@ -15,6 +15,8 @@ consistent and integrated exactly by Gauss quadrature. Per unit length the eleme
   Omega^2 rho (Izz - Iyy) phi^2 (= Omega^2 rho (I_lag - I_flap) cos 2 alpha), its Omega part small gyroscopic
   couplings of the section rotations. Kept whole, a rigid rotation of a spinning blade costs no energy.
 
+``point_mass_matrices`` gives the same kinetic terms for a rigid body at a node (the tip mass).
+
 ``element_matrices`` returns M, C, K0, K_omega2, K_N for unit Omega (tension of unit Omega^2): the kinetic energy
 has the bilinear part Omega q'^T C q, so the gyroscopic matrix is Omega G with G = C - C^T, and at speed Omega
 the element stiffness is K0 + Omega^2 (K_omega2 + K_N).
@@ -126,6 +128,27 @@ def element_matrices(L: float, sec: Section, tension: Callable[[float], float]) 
         C += wt * (sec.rhoA * (outer("v", "u") - outer("u", "v")) + rot.T @ C_sec @ rot)
         spin_moment += wt * J0[1, 2] * rot[1:]
     return ElementMatrices(M, C, K0, Kw, KN, spin_moment)
+
+
+def point_mass_matrices(mass: float, J: np.ndarray) -> ElementMatrices:
+    """6 x 6 matrices (one node, :data:`NODE_DOFS`) of a rigid body of ``mass`` (kg) and inertia tensor ``J``
+    (kg m^2, hub axes, about its centre at the node): the same kinetic terms as the element's per unit length
+    (translational and rotational mass, Coriolis, spin softening, section spin forms). Its centrifugal
+    force is in the tension of the elements inboard."""
+    t, r = np.arange(3), np.arange(3, 6)
+    M = np.zeros((6, 6))
+    C = np.zeros((6, 6))
+    Kw = np.zeros((6, 6))
+    M[t, t] = mass
+    M[np.ix_(r, r)] = J
+    C_sec, E_sec = section_spin_forms(J)
+    C[1, 0], C[0, 1] = mass, -mass
+    C[np.ix_(r, r)] = C_sec
+    Kw[0, 0] = Kw[1, 1] = -mass
+    Kw[np.ix_(r, r)] = -E_sec
+    spin = np.zeros((2, 6))
+    spin[0, 4] = spin[1, 5] = J[1, 2]
+    return ElementMatrices(M, C, np.zeros((6, 6)), Kw, np.zeros((6, 6)), spin)
 
 
 def section_inertia_tensor(sec: Section) -> np.ndarray:

@@ -1,6 +1,7 @@
 """One elastic blade: mesh, assembly of the rotating beam elements, hinges and root clamp.
 
-The blade is clamped at x = 0 on the rotation axis. A hinge is a released rotation about an
+The blade is clamped at x = hub_radius_m (0 by default: on the rotation axis), rigid inboard; a tip
+mass (:func:`h9.structure.beam.point_mass_matrices`) sits on the tip node. A hinge is a released rotation about an
 axis a at a node: the node is split into an inboard and an outboard copy that share the
 translations, and the outboard rotation is theta_in + a * beta with the hinge angle beta as a
 new DOF. The flap hinge axis is (sin d3, cos d3, 0) (skewed by delta3 in the rotor plane), the lag
@@ -28,8 +29,8 @@ import scipy.linalg as sla
 from h9.canonical import null_columns
 from h9.config import BladeConfig
 from h9.linear import FAMILIES, Dofs
-from h9.structure.beam import NODE_DOFS, element_matrices
-from h9.structure.sections import centrifugal_tension, section_at, translational_only
+from h9.structure.beam import NODE_DOFS, element_matrices, point_mass_matrices
+from h9.structure.sections import centrifugal_tension, section_at, tip_inertia_tensor, translational_only
 
 FAMILY_OF = {"u": "S", "v": "L", "w": "F", "rx": "T", "ry": "F", "rz": "L"}
 
@@ -42,7 +43,7 @@ def mesh(blade: BladeConfig, n_elements: int | None = None) -> np.ndarray:
     lengths = np.diff(pts)
     if n < len(lengths):
         raise ValueError(f"n_elements = {n} is fewer than the {len(lengths)} pieces between hinges")
-    counts = np.maximum(1, np.floor(n * lengths / blade.length_m + 1e-9).astype(int))
+    counts = np.maximum(1, np.floor(n * lengths / (blade.length_m - blade.hub_radius_m) + 1e-9).astype(int))
     while counts.sum() < n:  # give the rest to the pieces with the longest elements
         counts[np.argmax(lengths / counts)] += 1
     while counts.sum() > n:
@@ -210,6 +211,15 @@ def blade_matrices(
         Kw[ix] += em.K_omega2
         KN[ix] += em.K_N
         spin_moment[:, idx] += em.spin_moment
+    if blade.tip_mass_kg > 0 or any(blade.tip_inertia_kg_m2):
+        tip = point_mass_matrices(blade.tip_mass_kg, tip_inertia_tensor(blade, pitch_deg))
+        idx = np.arange(6 * copy_index[(len(x) - 1, "in")], 6 * copy_index[(len(x) - 1, "in")] + 6)
+        ix = np.ix_(idx, idx)
+        M[ix] += tip.M
+        Mt[ix] += point_mass_matrices(blade.tip_mass_kg, np.zeros((3, 3))).M
+        C[ix] += tip.C
+        Kw[ix] += tip.K_omega2
+        spin_moment[:, idx] += tip.spin_moment
 
     def reduce(A: np.ndarray) -> np.ndarray:
         return T.T @ A @ T

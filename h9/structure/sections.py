@@ -10,6 +10,12 @@ chord) and I_lag = t b^3/12 (about the thickness direction) the area moments in 
 
 Inboard of ``root_stiff_end_m`` EA, EI and GJ are multiplied by ``root_stiffness_factor`` (the mass
 is not). Pitch applies outboard of the pitch bearing (everywhere when there is none).
+
+A blade with a section table (``blade.section``) has at radius x the stations' properties interpolated
+linearly in the normalised span s = (x - hub_radius) / (length - hub_radius) (BModes' convention). Its
+stiffness axes are turned by pitch + str_tw (EI_flap = flp_stff about the chord), its mass-inertia axes by
+pitch + tw_iner (flp_iner, edge_iner in place of rho I_flap, rho I_lag); the formulas above hold with these
+angles. The centrifugal tension integrates the piecewise linear mass exactly and adds the tip mass.
 """
 
 from __future__ import annotations
@@ -17,7 +23,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from h9.config import BladeConfig
+import numpy as np
+
+from h9.config import SECTION_COLUMNS, BladeConfig
 
 
 @dataclass(frozen=True)
@@ -57,8 +65,40 @@ def pitch_at(blade: BladeConfig, pitch_deg: float, x: float) -> float:
     return math.radians(pitch_deg) if x > start else 0.0
 
 
+def _axes(i_flap: float, i_lag: float, a: float) -> tuple[float, float, float]:
+    """Iyy, Izz, Iyz in hub axes of principal moments (flap about the chord, lag) turned by a (rad)."""
+    c2, s2, sc = math.cos(a) ** 2, math.sin(a) ** 2, math.sin(a) * math.cos(a)
+    return i_lag * s2 + i_flap * c2, i_lag * c2 + i_flap * s2, (i_lag - i_flap) * sc
+
+
+def span_fraction(blade: BladeConfig, x: float) -> float:
+    """Normalised span s (0 at the hub radius, 1 at the tip) of radius x (m)."""
+    return (x - blade.hub_radius_m) / (blade.length_m - blade.hub_radius_m)
+
+
+def station_at(blade: BladeConfig, x: float) -> dict[str, float]:
+    """The section table's columns interpolated linearly at radius x (m)."""
+    table = np.array([[getattr(st, c) for c in SECTION_COLUMNS] for st in blade.section])
+    s = span_fraction(blade, x)
+    return {c: float(np.interp(s, table[:, 0], table[:, k])) for k, c in enumerate(SECTION_COLUMNS)}
+
+
+def _tabulated_section_at(blade: BladeConfig, pitch_deg: float, x: float) -> Section:
+    st = station_at(blade, x)
+    a = pitch_at(blade, pitch_deg, x)
+    a_s, a_i = a + math.radians(st["str_tw"]), a + math.radians(st["tw_iner"])
+    eiyy, eizz, eiyz = _axes(st["flp_stff"], st["edge_stff"], a_s)
+    jyy, jzz, jyz = _axes(st["flp_iner"], st["edge_iner"], a_i)
+    stiff = blade.root_stiffness_factor if x < blade.root_stiff_end_m else 1.0
+    return Section(EA=stiff * st["axial_stff"], EIyy=stiff * eiyy, EIzz=stiff * eizz, EIyz=stiff * eiyz,
+                   GJ=stiff * st["tor_stff"], rhoA=st["mass_den"], rhoIyy=jyy, rhoIzz=jzz, rhoIyz=jyz,
+                   pitch_rad=a_s)
+
+
 def section_at(blade: BladeConfig, pitch_deg: float, x: float) -> Section:
     """Properties of the section at radius x (m)."""
+    if blade.tabulated:
+        return _tabulated_section_at(blade, pitch_deg, x)
     a = pitch_at(blade, pitch_deg, x)
     c2, s2, sc = math.cos(a) ** 2, math.sin(a) ** 2, math.sin(a) * math.cos(a)
     i_f, i_l = blade.inertia_flap_m4, blade.inertia_lag_m4
@@ -82,5 +122,30 @@ def section_at(blade: BladeConfig, pitch_deg: float, x: float) -> Section:
 
 
 def centrifugal_tension(blade: BladeConfig, omega: float, x: float) -> float:
-    """N(x) = Omega^2 int_x^L rhoA xi dxi (N) for the uniform mass distribution."""
-    return 0.5 * omega**2 * blade.mass_per_length_kg_m * (blade.length_m**2 - x**2)
+    """N(x) = Omega^2 (int_x^L rhoA xi dxi + m_tip L) (N); rhoA uniform or piecewise linear (a table)."""
+    tip = omega**2 * blade.tip_mass_kg * blade.length_m
+    if not blade.tabulated:
+        return 0.5 * omega**2 * blade.mass_per_length_kg_m * (blade.length_m**2 - x**2) + tip
+    span = blade.length_m - blade.hub_radius_m
+    knots = [blade.hub_radius_m + st.sec_loc * span for st in blade.section]
+    pts = [x, *(k for k in knots if k > x)]
+    if pts[-1] < blade.length_m:
+        pts.append(blade.length_m)
+
+    def m_xi(xi: float) -> float:
+        return station_at(blade, xi)["mass_den"] * xi
+
+    # rhoA xi is quadratic on each piece: Simpson's rule is exact
+    moment = sum((b - a) / 6.0 * (m_xi(a) + 4.0 * m_xi(0.5 * (a + b)) + m_xi(b)) for a, b in zip(pts, pts[1:]))
+    return omega**2 * moment + tip
+
+
+def tip_inertia_tensor(blade: BladeConfig, pitch_deg: float) -> np.ndarray:
+    """Tip mass inertia tensor (kg m^2) in hub axes: principal (torsion, flap, lag) turned by the tip's pitch
+    and inertial twist."""
+    a = pitch_at(blade, pitch_deg, blade.length_m)
+    if blade.tabulated:
+        a += math.radians(blade.section[-1].tw_iner)
+    jx, j_flap, j_lag = blade.tip_inertia_kg_m2
+    jyy, jzz, jyz = _axes(j_flap, j_lag, a)
+    return np.array([[jx, 0.0, 0.0], [0.0, jyy, -jyz], [0.0, -jyz, jzz]])
