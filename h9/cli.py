@@ -139,6 +139,18 @@ def _speed_hz(text: str) -> float:
     return value
 
 
+def _model_speed(args: argparse.Namespace) -> float:
+    """``--speed`` (Hz) if given, else the model file's own: a BModes ``.bmi`` file's rot_rpm * rpm_mult, else 0."""
+    if args.speed is not None:
+        return args.speed
+    path = config.resolve_model(args.model)
+    if path.suffix.lower() == ".bmi":
+        from h9.bmodes import bmi_model
+
+        return bmi_model(path)[1]
+    return 0.0
+
+
 def _positive_hz(text: str) -> float:
     """argparse type of a frequency limit: a finite number > 0 (Hz)."""
     try:
@@ -189,6 +201,7 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         raise UsageError(f"--frame {args.frame}: only with --analysis mbc or floquet (the frozen analysis has "
                          "one frame: blades relative to the hub, fuselage and suspension inertial)")
     cfg = config.load(args.model, config.parse_overrides(args.set))
+    args.speed = _model_speed(args)
     config.check_speeds(cfg, [args.speed])  # plausibility (issue 13): error or h9: warning
     system = linear_system(cfg, args.speed, args.method)
     if args.blade_modes is not None:
@@ -403,6 +416,7 @@ def _cmd_mode_shape(args: argparse.Namespace) -> int:
     out = _out_dir(args.out)
     start = time.perf_counter()
     cfg = config.load(args.model, config.parse_overrides(args.set))
+    args.speed = _model_speed(args)
     config.check_speeds(cfg, [args.speed])
     with _step(f"mode-shape: building {cfg.name} ({args.method}, {args.speed:g} Hz)", start):
         system = linear_system(cfg, args.speed, args.method)
@@ -436,7 +450,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_model_options(p)
     p.add_argument("--frame", choices=FRAMES, default="fixed",
                    help="mbc/floquet frequencies in the fixed frame, or blade modes shifted into the rotating one")
-    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
+    p.add_argument("--speed", type=_speed_hz, default=None,
+                   help="main-rotor speed n in Hz (default: a .bmi file's rot_rpm x rpm_mult, else 0)")
     p.add_argument("--n", type=int, default=None,
                    help="number of lowest modes (default: all; 60 for models over 600 DOFs)")
     p.add_argument("--format", choices=("table", "json", "csv"), default="table", help="output (default table)")
@@ -484,7 +499,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("mode-shape", help="PNG, animated GIF and GLB of one mode shape")
     _add_model_options(p)
-    p.add_argument("--speed", type=_speed_hz, default=0.0, help="main-rotor speed n in Hz (default 0)")
+    p.add_argument("--speed", type=_speed_hz, default=None,
+                   help="main-rotor speed n in Hz (default: a .bmi file's rot_rpm x rpm_mult, else 0)")
     p.add_argument("--mode", type=int, required=True, help="mode number K (1 = lowest, as in h9 modes)")
     p.add_argument("--out", default="mode_shape", help="output directory (default ./mode_shape)")
     p.add_argument("--frames", type=int, default=24, help=f"frames of the animation (default 24, at most {MAX_FRAMES})")

@@ -201,3 +201,18 @@ def test_rectangle_keys_stay_required_and_offsets_are_refused():
     row[3]["cg_offst"] = 0.01
     with pytest.raises(config.ConfigError, match=r"section\[3\].cg_offst"):
         config.from_dict({"blade": {"length_m": 6.0, "section": row}, "rotor": {"n_blades": 1}})
+
+
+def test_bmi_rotor_speed_is_the_default_speed(capsys) -> None:
+    """h9 modes FILE.bmi without --speed runs at the file's rot_rpm x rpm_mult (360 rpm: 6 Hz)."""
+    import json
+
+    from h9.cli import main
+
+    docs = []
+    for extra in ([], ["--speed", "6"], ["--speed", "0"]):
+        assert main(["modes", "models/bmodes_blade.bmi", "--n", "4", "--format", "json", *extra]) == 0
+        docs.append(json.loads(capsys.readouterr().out))
+    assert docs[0]["speed_hz"] == 6.0 and docs[0]["modes"] == docs[1]["modes"] != docs[2]["modes"]
+    assert main(["modes", "blade_articulated", "--n", "1", "--format", "json"]) == 0
+    assert json.loads(capsys.readouterr().out)["speed_hz"] == 0.0
