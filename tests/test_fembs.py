@@ -353,3 +353,11 @@ def test_damped_h9_fembs_is_fem_at_6_hz(damped_h9, analysis):
     assert np.max(zf) > 0.1  # the damping is there (the elastic lag and torsion modes)
     assert np.max(np.abs(fb / ff - 1)) < 5e-4
     assert np.max(np.abs(zb - zf)) < 2e-3
+
+
+def test_fembs_refuses_aerodynamics_instead_of_ignoring_them(capsys) -> None:
+    from h9.cli import main
+
+    code = main(["modes", "blade_articulated", "--method", "fembs", "--set", "aero.inflow=momentum"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "aero" in err and "FEMBS" in err
