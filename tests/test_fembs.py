@@ -10,6 +10,7 @@ from h9.analysis import analyse
 from h9.build import linear_system
 from h9.fembs.assembly import flap_reference
 from h9.fembs.pieces import blade_pieces
+from h9.linear import perturbation_rtol
 from h9.modes import solve
 from h9.reference.paper import TABLES
 
@@ -95,7 +96,9 @@ def test_stiff_hinged_blade_is_the_rotating_rigid_pendulum():
             assert md.labels[:2] == ("1.L", "1.F")
             f[factor] = md.frequency_hz[:2]
         assert f[1e4] == pytest.approx([lag, flap], rel=1e-5)  # the elastic correction, 3e-6
-        assert (10 * f[1e4] - f[1e3]) / 9 == pytest.approx([lag, flap], rel=2e-7)
+        # round-off floor: the extrapolation moves by 6.4e6 x a relative perturbation of M, D, K (6e-7 at the
+        # test switch's 1e-13; 4e-8 without it is the remaining elastic error)
+        assert (10 * f[1e4] - f[1e3]) / 9 == pytest.approx([lag, flap], rel=2e-7 + 1e7 * perturbation_rtol())
 
     # a lag damper c on the hinge: I z'' + c z' + k z = 0 with I = J_zz + m c^2, k = Omega^2 m e c
     m, c, J = rigid(b.lag_hinge_m)
