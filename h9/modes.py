@@ -147,15 +147,28 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     (blades on a fixed hub: D = Omega G). Every eigenvalue is then imaginary (x^H M x > 0, x^H K x >= 0,
     x^H D x imaginary), so the ones nearest the real shift are the lowest, and Sylvester's law of inertia
     counts the modes with 0 < Im lambda < w (half the zero cluster, as :func:`solve` keeps it): the
-    negative eigenvalues of the Hermitian K - w^2 M + i w D. The shift-invert solution (two modes more
-    than asked) is accepted if it has no real parts, if that count, at w in the gap after mode
+    negative eigenvalues of the Hermitian K - w^2 M + i w D. Candidates (two modes more than asked) come
+    from :func:`_skew_lanczos` where K is positive definite (a Cholesky factor exists), else, or if those
+    fail, from shift-invert (:func:`eigen_sparse`, K positive semi-definite: free hinges at rest). They are
+    accepted (:func:`_certified`) if they have no real parts, if that count, at w in the gap after mode
     ``n_modes + 1`` (a spare one, so no cluster straddles the cut), is ``n_modes + 1``, and if each of
     those modes, its eigenvalue refined by :func:`_rayleigh`, has a relative residual below
-    LOWEST_RESIDUAL. Eigenpairs are returned raw (both of every conjugate pair), as solve expects.
+    LANCZOS_RESIDUAL (Lanczos) or LOWEST_RESIDUAL (shift-invert). Eigenpairs are returned raw (both of
+    every conjugate pair), as solve expects.
     """
     M, D, K = sys.M, sys.D, sys.K
     if not (_symmetric(M, 1.0) and _symmetric(K, 1.0) and _symmetric(D, -1.0)):
         return None
+    try:
+        k_chol = sla.cholesky(K, lower=True, check_finite=False)
+    except np.linalg.LinAlgError:
+        k_chol = None  # K singular (free hinges at rest) or not positive definite: ARPACK's candidates
+    if k_chol is not None:
+        found = _skew_lanczos(sys, k_chol, n_modes + 2)
+        if found is not None:
+            found = _certified(sys, n_modes, *found, residual=LANCZOS_RESIDUAL)
+        if found is not None:
+            return found
     try:
         sla.cholesky(M, check_finite=False)
         s = 1.0 / np.sqrt(np.diag(M))
@@ -164,6 +177,84 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
         lam, vec = eigen_sparse(sys, n_modes + 2, sigma)
     except (np.linalg.LinAlgError, spla.ArpackError):
         return None
+    return _certified(sys, n_modes, lam, vec)
+
+
+LANCZOS_RESIDUAL = 1e-12
+"""Largest accepted relative residual of a mode from :func:`_skew_lanczos`: as accurate as ARPACK's (below
+1e-13 on the blade), where LOWEST_RESIDUAL would let 1e-8 frequency errors through from a nearly singular K."""
+
+LANCZOS_STEPS = 4
+"""Krylov steps of :func:`_skew_lanczos` per wanted mode (on the blade fan 3.25 certify no point, 3.5 every
+one but the rest point: 4 leaves a margin)."""
+
+
+def _skew_lanczos(sys: LinearSystem, k_chol: np.ndarray, n_want: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """Candidate lowest ``n_want`` modes (both of every conjugate pair) of a conservative gyroscopic system
+    with K positive definite (``k_chol``: its lower Cholesky factor L_K), from a skew Lanczos run; None where
+    it gives none (too small a system, a breakdown, candidates in the zero cluster).
+
+    With z = (x, lambda x) the system is A z = lambda B z, A = [[0, K], [-K, -D]] skew and B = diag(K, M)
+    = L L^T positive definite (L = diag(L_K, L_M)), so W = L^T A^-1 L = [[-C D C^T, -C L_M], [(C L_M)^T, 0]]
+    (C = L_K^-1) is real skew with the eigenvalues 1 / lambda. Lanczos on W (three-term recurrence, then
+    a full re-orthogonalisation, twice where that cancels much; fixed start) gives a skew tridiagonal matrix
+    whose eigenvalues -i theta are those of the real symmetric tridiagonal with the same off-diagonal
+    (similarity by diag(i^k)), i.e. the singular values of its even/odd bidiagonal half; lambda = i / theta,
+    x = L_K^-T (first half of the Lanczos vector). Each conjugate pair costs about two steps, as in ARPACK's
+    real Arnoldi, but without its Hessenberg QR, in a third of the time. Nothing is proven here:
+    :func:`_certified` accepts or rejects the candidates.
+    """
+    n = sys.n_dof
+    m = min(2 * n, int(LANCZOS_STEPS * n_want)) // 2 * 2  # even: the tridiagonal splits in two halves
+    if m < 2 * n_want + 2:
+        return None
+    try:
+        m_chol = sla.cholesky(sys.M, lower=True, check_finite=False)
+    except np.linalg.LinAlgError:
+        return None
+    E = sla.solve_triangular(k_chol, m_chol, lower=True, check_finite=False)  # C L_M
+    F = sla.solve_triangular(k_chol, sla.solve_triangular(k_chol, sys.D, lower=True, check_finite=False).T,
+                             lower=True, check_finite=False)  # (C D C^T)^T = -C D C^T
+    W = np.block([[F, -E], [E.T, np.zeros((n, n))]])
+    V, beta = np.empty((m, 2 * n)), np.empty(m - 1)
+    v = np.random.default_rng(0).standard_normal(2 * n)  # fixed start: the same modes on every run
+    V[0] = v / np.sqrt(v @ v)
+    for j in range(m - 1):
+        w = W @ V[j]
+        if j:
+            w += beta[j - 1] * V[j - 1]  # W v_j = beta_j v_j+1 - beta_j-1 v_j-1
+        done = V[: j + 1]
+        h = done @ w
+        w -= h @ done
+        b2 = w @ w
+        if b2 < h @ h:  # more than half the length cancelled: orthogonalise again (Kahan's twice is enough)
+            w -= (done @ w) @ done
+            b2 = w @ w
+        if not b2 > 0:
+            return None
+        beta[j] = np.sqrt(b2)
+        V[j + 1] = w / beta[j]
+    # the tridiagonal's zero diagonal couples even and odd steps only: its eigenvalues +-theta are the singular
+    # values of the bidiagonal B (rows odd, columns even steps), its eigenvectors (v, u) interleaved
+    B = np.diag(beta[0::2]) + np.diag(beta[1::2], 1)
+    u, theta, vt = np.linalg.svd(B)
+    theta = theta[:n_want]
+    y = np.empty((m, n_want))
+    y[0::2], y[1::2] = vt[:n_want].T, u[:, :n_want]
+    if not np.all((theta > 0) & (1.0 / theta >= ZERO_RAD_S)):
+        return None  # a (numerically) singular K: its zero modes are left to ARPACK's route
+    z = V[:, :n].T @ ((1j ** np.arange(m))[:, None] * y)  # the Lanczos vectors' first halves: L_K^T x
+    z = sla.solve_triangular(k_chol, np.hstack([z.real, z.imag]), trans="T", lower=True, check_finite=False)
+    x = z[:, :n_want] + 1j * z[:, n_want:]
+    lam = 1j / theta
+    return np.concatenate([lam, lam.conj()]), np.hstack([x, x.conj()])
+
+
+def _certified(sys: LinearSystem, n_modes: int, lam: np.ndarray, vec: np.ndarray,
+               residual: float = LOWEST_RESIDUAL) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(lam, vec)``, eigenvalues refined, if shown to hold the lowest ``n_modes`` modes by the checks of
+    :func:`eigen_lowest` (largest relative residual ``residual``), else None."""
+    M, D, K = sys.M, sys.D, sys.K
     moving = np.abs(lam) >= ZERO_RAD_S
     if np.any(np.abs(lam.real[moving]) > 1e-6 * np.abs(lam[moving])):
         return None
@@ -182,10 +273,10 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     if _negative_count(d) != n_modes + 1:
         return None
     kept, x = lam[upper[:n_up]], vec[:, upper[:n_up]]
-    res = (M @ x) * kept**2 + (D @ x) * kept + K @ x
+    res = _times(M, x) * kept**2 + _times(D, x) * kept + _times(K, x)
     m, c, k = (float(np.max(np.sum(np.abs(a), axis=0))) for a in (M, D, K))  # 1-norms
     scale = (np.abs(kept) ** 2 * m + np.abs(kept) * c + k) * np.sum(np.abs(x), axis=0)
-    if np.any(np.sum(np.abs(res), axis=0) > LOWEST_RESIDUAL * scale):
+    if np.any(np.sum(np.abs(res), axis=0) > residual * scale):
         return None
     return lam, vec
 
@@ -197,13 +288,20 @@ def _rayleigh(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray
     exact for an exact vector and second order in its error, where the Ritz values of shift-invert lose
     accuracy away from the shift (1e-9 relative at the 30th blade mode). The zero cluster is kept as it is.
     """
-    m = np.real(np.einsum("ij,ij->j", vec.conj(), sys.M @ vec))
-    g = np.imag(np.einsum("ij,ij->j", vec.conj(), sys.D @ vec))
-    k = np.real(np.einsum("ij,ij->j", vec.conj(), sys.K @ vec))
+    m = np.real(np.einsum("ij,ij->j", vec.conj(), _times(sys.M, vec)))
+    g = np.imag(np.einsum("ij,ij->j", vec.conj(), _times(sys.D, vec)))
+    k = np.real(np.einsum("ij,ij->j", vec.conj(), _times(sys.K, vec)))
     root = np.sqrt(np.maximum(g**2 + 4 * m * k, 0.0))
     roots = np.stack([(-g + root) / (2 * m), (-g - root) / (2 * m)])
     w = roots[np.argmin(np.abs(roots - lam.imag), axis=0), np.arange(len(lam))]
     return np.where(np.abs(lam) >= ZERO_RAD_S, 1j * w, lam)
+
+
+def _times(a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``a @ x`` for a real ``a`` and a complex ``x`` by one real product (not a complex copy of ``a``)."""
+    k = x.shape[1]
+    p = a @ np.hstack([x.real, x.imag])
+    return p[:, :k] + 1j * p[:, k:]
 
 
 def _symmetric(a: np.ndarray, sign: float) -> bool:
@@ -237,8 +335,8 @@ def solve(
 
     ``auto`` uses the dense solver for up to 600 DOFs or when all modes are wanted, otherwise
     sparse shift-invert about ``sigma`` (rad/s; nonzero so a singular K is harmless); up to 600 DOFs
-    and at most a quarter of the modes wanted, it first tries :func:`eigen_lowest` (shift-invert
-    proven complete on conservative gyroscopic systems such as single blades). If ARPACK
+    and at most a quarter of the modes wanted, it first tries :func:`eigen_lowest` (Lanczos or
+    shift-invert, proven complete on conservative gyroscopic systems such as single blades). If ARPACK
     fails (its dneupd reordering error was seen at one H9 speed out of 81), the sparse solution is
     repeated about RETRY_SIGMA and then replaced by the dense one.
     """

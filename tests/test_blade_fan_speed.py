@@ -1,4 +1,5 @@
-"""The certified shift-invert route of single-blade fans (h9.modes.eigen_lowest) gives the dense route's modes."""
+"""The certified route of single-blade fans (h9.modes.eigen_lowest: skew-Lanczos candidates where K is positive
+definite, ARPACK's shift-invert ones otherwise) gives the dense route's modes, and refuses what it cannot prove."""
 
 from __future__ import annotations
 
@@ -13,6 +14,11 @@ from h9.linear import perturbation_rtol
 from h9.sweep.points import SpeedPolynomial, default_builder
 
 N_MODES = 34  # what a 30-mode fan asks for (guard modes included)
+
+
+def _arpack_only(sys, k_chol, n_want):
+    """A skew-Lanczos stand-in that gives no candidates: eigen_lowest then takes ARPACK's."""
+    return None
 
 
 @pytest.fixture(scope="module")
@@ -64,6 +70,7 @@ def test_refused_without_gyroscopic_structure(blade_poly: SpeedPolynomial) -> No
 def test_a_missed_mode_is_caught(blade_poly: SpeedPolynomial, monkeypatch: pytest.MonkeyPatch) -> None:
     system = blade_poly.at(6.0)
     real = modes.eigen_sparse
+    monkeypatch.setattr(modes, "_skew_lanczos", _arpack_only)
 
     def drop_one_pair(sys, n_modes, sigma=-0.5):
         lam, vec = real(sys, n_modes, sigma)
@@ -85,3 +92,65 @@ def test_negative_count_is_the_inertia() -> None:
         h = a + a.conj().T
         _, d, _ = sla.ldl(h, hermitian=True)
         assert modes._negative_count(d) == int(np.sum(np.linalg.eigvalsh(h) < 0))
+
+
+@pytest.mark.parametrize("speed_hz", [0.3, 2.0, 6.0, 8.0])
+def test_lanczos_matches_arpack_and_dense(blade_poly: SpeedPolynomial, speed_hz: float,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    system = blade_poly.at(speed_hz)
+    with threadpool_limits(1, user_api="blas"):
+        found = modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2)
+        assert found is not None
+        assert modes._certified(system, N_MODES, *found, residual=modes.LANCZOS_RESIDUAL) is not None
+        fast = modes.solve(system, N_MODES)  # by the Lanczos candidates
+        dense = modes.solve(system, N_MODES, method="dense")
+        monkeypatch.setattr(modes, "_skew_lanczos", _arpack_only)
+        arpack = modes.solve(system, N_MODES)
+    assert fast.labels == dense.labels == arpack.labels
+    # the slow hinge lag mode is ill-conditioned (a few 1e-8 between any two solutions at low speed);
+    # every other mode agrees with ARPACK's to 1e-8 (1e-9 from 2 Hz)
+    np.testing.assert_allclose(fast.frequency_hz[1:], arpack.frequency_hz[1:], rtol=1e-8 if speed_hz < 1 else 1e-9)
+    np.testing.assert_allclose(fast.frequency_hz, dense.frequency_hz, rtol=1e-8, atol=1e-7)
+    np.testing.assert_allclose(fast.family_energy, dense.family_energy, atol=1e-5)
+    assert np.min(np.diag(modes.mac(fast.shapes, arpack.shapes))) > 1 - 1e-10
+
+
+def test_singular_stiffness_takes_arpack(blade_poly: SpeedPolynomial, monkeypatch: pytest.MonkeyPatch) -> None:
+    system = blade_poly.at(0.0)  # free hinges at rest: K singular, no Cholesky factor, no Lanczos run
+    calls = []
+    monkeypatch.setattr(modes, "_skew_lanczos", lambda *a: calls.append(1))
+    with threadpool_limits(1, user_api="blas"):
+        found = modes.eigen_lowest(system, N_MODES)
+    assert not calls
+    assert found is not None or perturbation_rtol() > 0  # as in test_lowest_matches_dense
+
+
+def test_a_missed_lanczos_mode_is_caught(blade_poly: SpeedPolynomial, monkeypatch: pytest.MonkeyPatch) -> None:
+    system = blade_poly.at(6.0)
+    real = modes._skew_lanczos
+
+    def drop_one_pair(sys, k_chol, n_want):
+        lam, vec = real(sys, k_chol, n_want)
+        target = np.argsort(np.abs(lam))[10]  # one mode well inside the wanted set, both of its conjugates
+        keep = np.abs(lam - lam[target]) > 1e-9 * abs(lam[target])
+        keep &= np.abs(lam - np.conj(lam[target])) > 1e-9 * abs(lam[target])
+        return lam[keep], vec[:, keep]
+
+    sparse_calls = []
+    real_sparse = modes.eigen_sparse
+    monkeypatch.setattr(modes, "_skew_lanczos", drop_one_pair)
+    monkeypatch.setattr(modes, "eigen_sparse", lambda *a: sparse_calls.append(1) or real_sparse(*a))
+    with threadpool_limits(1, user_api="blas"):
+        found = modes.eigen_lowest(system, N_MODES)  # rejected by the inertia count, then ARPACK's candidates
+        dense = modes.solve(system, N_MODES, method="dense")
+    assert sparse_calls and found is not None
+    got = modes.from_eigenpairs(system, *found, N_MODES)
+    np.testing.assert_allclose(got.frequency_hz, dense.frequency_hz, rtol=1e-8, atol=1e-7)
+
+
+def test_loose_lanczos_vectors_are_refused(blade_poly: SpeedPolynomial) -> None:
+    system = blade_poly.at(6.0)
+    lam, vec = modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2)
+    noisy = vec + 1e-6 * np.abs(vec).max() * np.random.default_rng(1).standard_normal(vec.shape)
+    assert modes._certified(system, N_MODES, lam, vec, residual=modes.LANCZOS_RESIDUAL) is not None
+    assert modes._certified(system, N_MODES, lam, noisy, residual=modes.LANCZOS_RESIDUAL) is None
