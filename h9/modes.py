@@ -14,6 +14,8 @@ pair is kept once (Im lambda > 0); real eigenvalues are modes of frequency 0. Re
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -164,11 +166,10 @@ def eigen_lowest(sys: LinearSystem, n_modes: int, sigma: float = -0.5) -> tuple[
     except np.linalg.LinAlgError:
         k_chol = None  # K singular (free hinges at rest) or not positive definite: ARPACK's candidates
     if k_chol is not None:
-        found = _skew_lanczos(sys, k_chol, n_modes + 2)
-        if found is not None:
-            found = _certified(sys, n_modes, *found, residual=LANCZOS_RESIDUAL)
-        if found is not None:
-            return found
+        for candidates in _skew_lanczos(sys, k_chol, n_modes + 2):
+            found = _certified(sys, n_modes, *candidates, residual=LANCZOS_RESIDUAL)
+            if found is not None:
+                return found
     try:
         sla.cholesky(M, check_finite=False)
         s = 1.0 / np.sqrt(np.diag(M))
@@ -184,15 +185,16 @@ LANCZOS_RESIDUAL = 1e-12
 """Largest accepted relative residual of a mode from :func:`_skew_lanczos`: as accurate as ARPACK's (below
 1e-13 on the blade), where LOWEST_RESIDUAL would let 1e-8 frequency errors through from a nearly singular K."""
 
-LANCZOS_STEPS = 4
-"""Krylov steps of :func:`_skew_lanczos` per wanted mode (on the blade fan 3.25 certify no point, 3.5 every
-one but the rest point: 4 leaves a margin)."""
+LANCZOS_STEPS = (3.5, 4.0)
+"""Krylov steps of :func:`_skew_lanczos` per wanted mode: candidates after the first, and if they are refused,
+after the second (on the blade fan 3.25 certify no point, 3.5 every one but the rest point)."""
 
 
-def _skew_lanczos(sys: LinearSystem, k_chol: np.ndarray, n_want: int) -> tuple[np.ndarray, np.ndarray] | None:
+def _skew_lanczos(sys: LinearSystem, k_chol: np.ndarray, n_want: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """Candidate lowest ``n_want`` modes (both of every conjugate pair) of a conservative gyroscopic system
-    with K positive definite (``k_chol``: its lower Cholesky factor L_K), from a skew Lanczos run; None where
-    it gives none (too small a system, a breakdown, candidates in the zero cluster).
+    with K positive definite (``k_chol``: its lower Cholesky factor L_K) from a skew Lanczos run: after
+    each of LANCZOS_STEPS (the run continued); none where it gives none (too small a system, a breakdown,
+    candidates in the zero cluster).
 
     With z = (x, lambda x) the system is A z = lambda B z, A = [[0, K], [-K, -D]] skew and B = diag(K, M)
     = L L^T positive definite (L = diag(L_K, L_M)), so W = L^T A^-1 L = [[-C D C^T, -C L_M], [(C L_M)^T, 0]]
@@ -205,49 +207,54 @@ def _skew_lanczos(sys: LinearSystem, k_chol: np.ndarray, n_want: int) -> tuple[n
     :func:`_certified` accepts or rejects the candidates.
     """
     n = sys.n_dof
-    m = min(2 * n, int(LANCZOS_STEPS * n_want)) // 2 * 2  # even: the tridiagonal splits in two halves
-    if m < 2 * n_want + 2:
-        return None
+    stops = [min(2 * n, int(f * n_want)) // 2 * 2 for f in LANCZOS_STEPS]  # even: the tridiagonal splits in two
+    stops = [m for m in dict.fromkeys(stops) if m >= 2 * n_want + 2]
+    if not stops:
+        return
     try:
         m_chol = sla.cholesky(sys.M, lower=True, check_finite=False)
     except np.linalg.LinAlgError:
-        return None
+        return
     E = sla.solve_triangular(k_chol, m_chol, lower=True, check_finite=False)  # C L_M
     F = sla.solve_triangular(k_chol, sla.solve_triangular(k_chol, sys.D, lower=True, check_finite=False).T,
                              lower=True, check_finite=False)  # (C D C^T)^T = -C D C^T
-    W = np.block([[F, -E], [E.T, np.zeros((n, n))]])
-    V, beta = np.empty((m, 2 * n)), np.empty(m - 1)
+    W = np.zeros((2 * n, 2 * n))
+    W[:n, :n], W[:n, n:], W[n:, :n] = F, -E, E.T
+    V, beta = np.empty((stops[-1], 2 * n)), np.empty(stops[-1] - 1)
     v = np.random.default_rng(0).standard_normal(2 * n)  # fixed start: the same modes on every run
     V[0] = v / np.sqrt(v @ v)
-    for j in range(m - 1):
-        w = W @ V[j]
-        if j:
-            w += beta[j - 1] * V[j - 1]  # W v_j = beta_j v_j+1 - beta_j-1 v_j-1
-        done = V[: j + 1]
-        h = done @ w
-        w -= h @ done
-        b2 = w @ w
-        if b2 < h @ h:  # more than half the length cancelled: orthogonalise again (Kahan's twice is enough)
-            w -= (done @ w) @ done
+    start = 0
+    for m in stops:
+        for j in range(start, m - 1):
+            w = W @ V[j]
+            if j:
+                w += beta[j - 1] * V[j - 1]  # W v_j = beta_j v_j+1 - beta_j-1 v_j-1
+            done = V[: j + 1]
+            h = done @ w
+            w -= h @ done
             b2 = w @ w
-        if not b2 > 0:
-            return None
-        beta[j] = np.sqrt(b2)
-        V[j + 1] = w / beta[j]
-    # the tridiagonal's zero diagonal couples even and odd steps only: its eigenvalues +-theta are the singular
-    # values of the bidiagonal B (rows odd, columns even steps), its eigenvectors (v, u) interleaved
-    B = np.diag(beta[0::2]) + np.diag(beta[1::2], 1)
-    u, theta, vt = np.linalg.svd(B)
-    theta = theta[:n_want]
-    y = np.empty((m, n_want))
-    y[0::2], y[1::2] = vt[:n_want].T, u[:, :n_want]
-    if not np.all((theta > 0) & (1.0 / theta >= ZERO_RAD_S)):
-        return None  # a (numerically) singular K: its zero modes are left to ARPACK's route
-    z = V[:, :n].T @ ((1j ** np.arange(m))[:, None] * y)  # the Lanczos vectors' first halves: L_K^T x
-    z = sla.solve_triangular(k_chol, np.hstack([z.real, z.imag]), trans="T", lower=True, check_finite=False)
-    x = z[:, :n_want] + 1j * z[:, n_want:]
-    lam = 1j / theta
-    return np.concatenate([lam, lam.conj()]), np.hstack([x, x.conj()])
+            if b2 < h @ h:  # more than half the length cancelled: orthogonalise again (Kahan's twice is enough)
+                w -= (done @ w) @ done
+                b2 = w @ w
+            if not b2 > 0:
+                return
+            beta[j] = math.sqrt(b2)
+            np.multiply(w, 1.0 / beta[j], out=V[j + 1])
+        start = m - 1
+        # the tridiagonal's zero diagonal couples even and odd steps only: its eigenvalues +-theta are the
+        # singular values of the bidiagonal B (rows odd, columns even steps), its eigenvectors (v, u) interleaved
+        B = np.diag(beta[0 : m - 1 : 2]) + np.diag(beta[1 : m - 1 : 2], 1)
+        u, theta, vt = np.linalg.svd(B)
+        theta = theta[:n_want]
+        if not np.all((theta > 0) & (1.0 / theta >= ZERO_RAD_S)):
+            return  # a (numerically) singular K: its zero modes are left to ARPACK's route
+        y = np.empty((m, n_want))
+        y[0::2], y[1::2] = vt[:n_want].T, u[:, :n_want]
+        z = V[:m, :n].T @ ((1j ** np.arange(m))[:, None] * y)  # the Lanczos vectors' first halves: L_K^T x
+        z = sla.solve_triangular(k_chol, np.hstack([z.real, z.imag]), trans="T", lower=True, check_finite=False)
+        x = z[:, :n_want] + 1j * z[:, n_want:]
+        lam = 1j / theta
+        yield np.concatenate([lam, lam.conj()]), np.hstack([x, x.conj()])
 
 
 def _certified(sys: LinearSystem, n_modes: int, lam: np.ndarray, vec: np.ndarray,
@@ -258,7 +265,8 @@ def _certified(sys: LinearSystem, n_modes: int, lam: np.ndarray, vec: np.ndarray
     moving = np.abs(lam) >= ZERO_RAD_S
     if np.any(np.abs(lam.real[moving]) > 1e-6 * np.abs(lam[moving])):
         return None
-    lam = _rayleigh(sys, lam, vec)
+    products = [_times(a, vec) for a in (M, D, K)]
+    lam = _rayleigh(lam, vec, *products)
     zero = np.abs(lam) < ZERO_RAD_S
     upper = np.flatnonzero(~zero & (lam.imag > 0))
     upper = upper[np.argsort(lam.imag[upper], kind="stable")]
@@ -273,7 +281,8 @@ def _certified(sys: LinearSystem, n_modes: int, lam: np.ndarray, vec: np.ndarray
     if _negative_count(d) != n_modes + 1:
         return None
     kept, x = lam[upper[:n_up]], vec[:, upper[:n_up]]
-    res = _times(M, x) * kept**2 + _times(D, x) * kept + _times(K, x)
+    mx, dx, kx = (p[:, upper[:n_up]] for p in products)
+    res = mx * kept**2 + dx * kept + kx
     m, c, k = (float(np.max(np.sum(np.abs(a), axis=0))) for a in (M, D, K))  # 1-norms
     scale = (np.abs(kept) ** 2 * m + np.abs(kept) * c + k) * np.sum(np.abs(x), axis=0)
     if np.any(np.sum(np.abs(res), axis=0) > residual * scale):
@@ -281,16 +290,16 @@ def _certified(sys: LinearSystem, n_modes: int, lam: np.ndarray, vec: np.ndarray
     return lam, vec
 
 
-def _rayleigh(sys: LinearSystem, lam: np.ndarray, vec: np.ndarray) -> np.ndarray:
-    """Eigenvalues i w of a conservative gyroscopic system from their vectors' Rayleigh functional.
+def _rayleigh(lam: np.ndarray, vec: np.ndarray, mx: np.ndarray, dx: np.ndarray, kx: np.ndarray) -> np.ndarray:
+    """Eigenvalues i w of a conservative gyroscopic system from their vectors' Rayleigh functional
+    (``mx``, ``dx``, ``kx``: M, D, K times ``vec``).
 
     w is the root, nearest Im lambda, of -m w^2 - g w + k = 0 (m = x^H M x, i g = x^H D x, k = x^H K x):
     exact for an exact vector and second order in its error, where the Ritz values of shift-invert lose
     accuracy away from the shift (1e-9 relative at the 30th blade mode). The zero cluster is kept as it is.
     """
-    m = np.real(np.einsum("ij,ij->j", vec.conj(), _times(sys.M, vec)))
-    g = np.imag(np.einsum("ij,ij->j", vec.conj(), _times(sys.D, vec)))
-    k = np.real(np.einsum("ij,ij->j", vec.conj(), _times(sys.K, vec)))
+    m, g, k = (np.einsum("ij,ij->j", vec.conj(), a) for a in (mx, dx, kx))
+    m, g, k = m.real, g.imag, k.real
     root = np.sqrt(np.maximum(g**2 + 4 * m * k, 0.0))
     roots = np.stack([(-g + root) / (2 * m), (-g - root) / (2 * m)])
     w = roots[np.argmin(np.abs(roots - lam.imag), axis=0), np.arange(len(lam))]

@@ -18,7 +18,7 @@ N_MODES = 34  # what a 30-mode fan asks for (guard modes included)
 
 def _arpack_only(sys, k_chol, n_want):
     """A skew-Lanczos stand-in that gives no candidates: eigen_lowest then takes ARPACK's."""
-    return None
+    return iter(())
 
 
 @pytest.fixture(scope="module")
@@ -99,8 +99,7 @@ def test_lanczos_matches_arpack_and_dense(blade_poly: SpeedPolynomial, speed_hz:
                                           monkeypatch: pytest.MonkeyPatch) -> None:
     system = blade_poly.at(speed_hz)
     with threadpool_limits(1, user_api="blas"):
-        found = modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2)
-        assert found is not None
+        found = next(modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2))  # first stop
         assert modes._certified(system, N_MODES, *found, residual=modes.LANCZOS_RESIDUAL) is not None
         fast = modes.solve(system, N_MODES)  # by the Lanczos candidates
         dense = modes.solve(system, N_MODES, method="dense")
@@ -118,7 +117,7 @@ def test_lanczos_matches_arpack_and_dense(blade_poly: SpeedPolynomial, speed_hz:
 def test_singular_stiffness_takes_arpack(blade_poly: SpeedPolynomial, monkeypatch: pytest.MonkeyPatch) -> None:
     system = blade_poly.at(0.0)  # free hinges at rest: K singular, no Cholesky factor, no Lanczos run
     calls = []
-    monkeypatch.setattr(modes, "_skew_lanczos", lambda *a: calls.append(1))
+    monkeypatch.setattr(modes, "_skew_lanczos", lambda *a: calls.append(1) or iter(()))
     with threadpool_limits(1, user_api="blas"):
         found = modes.eigen_lowest(system, N_MODES)
     assert not calls
@@ -130,11 +129,11 @@ def test_a_missed_lanczos_mode_is_caught(blade_poly: SpeedPolynomial, monkeypatc
     real = modes._skew_lanczos
 
     def drop_one_pair(sys, k_chol, n_want):
-        lam, vec = real(sys, k_chol, n_want)
-        target = np.argsort(np.abs(lam))[10]  # one mode well inside the wanted set, both of its conjugates
-        keep = np.abs(lam - lam[target]) > 1e-9 * abs(lam[target])
-        keep &= np.abs(lam - np.conj(lam[target])) > 1e-9 * abs(lam[target])
-        return lam[keep], vec[:, keep]
+        for lam, vec in real(sys, k_chol, n_want):  # at every stop
+            target = np.argsort(np.abs(lam))[10]  # one mode well inside the wanted set, both of its conjugates
+            keep = np.abs(lam - lam[target]) > 1e-9 * abs(lam[target])
+            keep &= np.abs(lam - np.conj(lam[target])) > 1e-9 * abs(lam[target])
+            yield lam[keep], vec[:, keep]
 
     sparse_calls = []
     real_sparse = modes.eigen_sparse
@@ -150,7 +149,22 @@ def test_a_missed_lanczos_mode_is_caught(blade_poly: SpeedPolynomial, monkeypatc
 
 def test_loose_lanczos_vectors_are_refused(blade_poly: SpeedPolynomial) -> None:
     system = blade_poly.at(6.0)
-    lam, vec = modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2)
+    lam, vec = next(modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2))
     noisy = vec + 1e-6 * np.abs(vec).max() * np.random.default_rng(1).standard_normal(vec.shape)
     assert modes._certified(system, N_MODES, lam, vec, residual=modes.LANCZOS_RESIDUAL) is not None
     assert modes._certified(system, N_MODES, lam, noisy, residual=modes.LANCZOS_RESIDUAL) is None
+
+
+def test_lanczos_continues_where_its_first_candidates_are_refused(blade_poly: SpeedPolynomial,
+                                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    system = blade_poly.at(6.0)
+    monkeypatch.setattr(modes, "LANCZOS_STEPS", (3.0, 4.0))  # 3 steps per mode certify nothing on the blade
+    with threadpool_limits(1, user_api="blas"):
+        stops = list(modes._skew_lanczos(system, np.linalg.cholesky(system.K), N_MODES + 2))
+        assert len(stops) == 2
+        assert modes._certified(system, N_MODES, *stops[0], residual=modes.LANCZOS_RESIDUAL) is None
+        assert modes._certified(system, N_MODES, *stops[1], residual=modes.LANCZOS_RESIDUAL) is not None
+        calls = []
+        real_sparse = modes.eigen_sparse
+        monkeypatch.setattr(modes, "eigen_sparse", lambda *a: calls.append(1) or real_sparse(*a))
+        assert modes.eigen_lowest(system, N_MODES) is not None and not calls  # by the continued run

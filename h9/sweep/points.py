@@ -13,12 +13,13 @@ import hashlib
 import json
 import warnings
 from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 import h9
 from h9 import config
@@ -173,6 +174,19 @@ class SpeedPolynomial:
         return self.template.with_matrices(m["M"], m["D"], m["K"], omega_rad_s=omega, at_azimuth=None)
 
 
+_BLAS: ThreadpoolController | None = None
+"""Per process: the threadpoolctl controller of :func:`single_blas` (made at its first use)."""
+
+
+def single_blas() -> AbstractContextManager:
+    """A context manager that runs BLAS single-threaded, from one controller per process: a fresh
+    ``threadpool_limits`` scans the loaded libraries every time (2 ms a point, 9 ms on a busy machine)."""
+    global _BLAS
+    if _BLAS is None:
+        _BLAS = ThreadpoolController()
+    return _BLAS.limit(limits=1, user_api="blas")
+
+
 _POLYNOMIALS: dict[str, SpeedPolynomial | None] = {}
 """Per process: fitted polynomials by case key (a worker fits each case once)."""
 
@@ -187,7 +201,7 @@ def polynomial(task: PointTask) -> SpeedPolynomial | None:
         return None
     key = task.case_key()
     if key not in _POLYNOMIALS:
-        with threadpool_limits(1, user_api="blas"):
+        with single_blas():
             _POLYNOMIALS[key] = SpeedPolynomial.fit(task.builder, task.cfg, task.top_speed_hz)
     return _POLYNOMIALS[key]
 
@@ -249,7 +263,7 @@ def compute_point(task: PointTask) -> PointResult:
     coordinates already, so they are not classified over the blades. Analysis warnings are returned
     in the result, not shown.
     """
-    with threadpool_limits(1, user_api="blas"), warnings.catch_warnings(record=True) as caught:
+    with single_blas(), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", AnalysisWarning)
         system, used = system_at(task)
         # with blade_modes the shapes come back in the full coordinates (the same at every speed)
