@@ -18,13 +18,13 @@ dated and with the load average, to the top of that file (the benchmark's record
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import time
 import warnings
 from pathlib import Path
 
 import numpy as np
+from bench_record import Report, record
 from threadpoolctl import threadpool_limits
 
 from h9 import config
@@ -65,11 +65,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="runs per rigid-rotor speed (the best counts)")
     ap.add_argument("--log", help="also record the lines at the top of this file (after its first line)")
     args = ap.parse_args()
-    lines: list[str] = []
-
-    def report(line: str) -> None:
-        print(line, flush=True)
-        lines.append(line)
+    report = Report()
 
     warnings.simplefilter("ignore", AnalysisWarning)  # the left-out strongly damped modes are counted below
     with threadpool_limits(1, user_api="blas"):
@@ -110,17 +106,8 @@ def main() -> None:
         same = np.allclose(np.sort_complex(parts.eigenvalues), np.sort_complex(modes.eigenvalues), rtol=1e-9)
         report(f"H9 largest Re lambda {growth:+.4f} 1/s ({len(modes)} modes; parts give the same: {same})")
     if args.log:
-        _record(Path(args.log), lines, args)
+        record(Path(args.log), report, "bench_floquet.py", f"--repeat {args.repeat}")
 
-
-def _record(path: Path, lines: list[str], args: argparse.Namespace) -> None:
-    """Insert a dated section with ``lines`` below the first line of ``path`` (newest first)."""
-    old = path.read_text().splitlines() if path.exists() else [f"# studies/bench_floquet.py, {os.cpu_count()} cores"]
-    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    section = [f"## {stamp}, --repeat {args.repeat}, load average {load}", *lines, ""]
-    rest = "\n".join(old[1:]).strip("\n")
-    path.write_text("\n".join([old[0], "", *section, rest]).rstrip("\n") + "\n")
 
 
 if __name__ == "__main__":

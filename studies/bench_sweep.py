@@ -30,6 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_record import Report, record
 from threadpoolctl import threadpool_limits
 
 from h9 import config
@@ -119,11 +120,7 @@ def main() -> None:
     ap.add_argument("--blade-only", action="store_true", help="only the blade timings (no H9 sweep, no plain route)")
     ap.add_argument("--log", help="also record the lines at the top of this file (after its first line)")
     args = ap.parse_args()
-    lines: list[str] = []
-
-    def report(line: str) -> None:
-        print(line, flush=True)
-        lines.append(line)
+    report = Report()
 
     cfg = config.load("h9")
     speeds = parse_speeds(SPEEDS)
@@ -137,7 +134,7 @@ def main() -> None:
            f" max {max(ratios):.2f})")
     if args.blade_only:
         if args.log:
-            _record(Path(args.log), lines, args)
+            record(Path(args.log), report, "bench_sweep.py", _options(args))
         return
     t_blade, cpu_blade, _ = timed(config.load("blade_articulated"), speeds, 20, args.jobs, args.refine)
     report(f"single blade, 81 speeds x 20 modes, jobs={args.jobs}: {t_blade:.1f} s wall, {cpu_blade:.1f} s CPU")
@@ -160,19 +157,13 @@ def main() -> None:
     report(f"projected plain 81-speed fan: {t_plain * len(speeds):.0f} s wall; ratio plain/h9 = "
           f"{t_plain * len(speeds) / t_h9:.1f}x (wall), {cpu_plain * len(speeds) / cpu_h9:.1f}x (CPU)")
     if args.log:
-        _record(Path(args.log), lines, args)
+        record(Path(args.log), report, "bench_sweep.py", _options(args))
 
 
-def _record(path: Path, lines: list[str], args: argparse.Namespace) -> None:
-    """Insert a dated section with ``lines`` below the first line of ``path`` (newest first)."""
-    old = path.read_text().splitlines() if path.exists() else [f"# studies/bench_sweep.py, {os.cpu_count()} cores"]
-    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    options = f"--jobs {args.jobs} --plain-points {args.plain_points} --repeat {args.repeat}" + (
+def _options(args: argparse.Namespace) -> str:
+    """The options of a run, for the record's section heading."""
+    return f"--jobs {args.jobs} --plain-points {args.plain_points} --repeat {args.repeat}" + (
         " --blade-only" if args.blade_only else "")
-    section = [f"## {stamp}, {options}, load average {load}", *lines, ""]
-    rest = "\n".join(old[1:]).strip("\n")
-    path.write_text("\n".join([old[0], "", *section, rest]).rstrip("\n") + "\n")
 
 
 if __name__ == "__main__":
