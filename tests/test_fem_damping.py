@@ -133,7 +133,10 @@ def test_blade_reduction_keeps_the_low_modes_of_a_structurally_damped_blade() ->
     system = linear_system(load("blade_articulated", **{"blade.structural_damping_ratio": 0.02}), 6.0)
     full = analyse(system, "frozen").eigenvalues
     reduced = analyse(reduce(system, 4), "frozen").eigenvalues
-    np.testing.assert_allclose(reduced[reduced.imag > 0][:4], full[full.imag > 0][:4], rtol=1e-8)
+    # round-off floor: the slow lag-hinge mode (11.9 rad/s beside modes up to 1e6 rad/s) moves by ~1e5 x a
+    # relative perturbation of M, D, K (1.0e-8 at the test switch's 1e-13 with one BLAS thread; 2e-9 without)
+    rtol = 1e-8 + 1e6 * perturbation_rtol()
+    np.testing.assert_allclose(reduced[reduced.imag > 0][:4], full[full.imag > 0][:4], rtol=rtol)
 
 
 # ---- per-blade lists -----------------------------------------------------------------------------
