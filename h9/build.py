@@ -6,7 +6,7 @@ import math
 from dataclasses import replace
 from typing import Literal
 
-from h9.config import ConfigError, ModelConfig, check_method
+from h9.config import ModelConfig, check_method
 from h9.linear import LinearSystem
 
 Method = Literal["fem", "mbs", "fembs"]
@@ -20,15 +20,12 @@ def linear_system(cfg: ModelConfig, speed_hz: float, method: Method = "fem") -> 
     A rotor system that does not bring its own ``at_azimuth`` gets one that rebuilds the model with
     ``rotor.azimuth_deg`` set (what the Floquet analysis needs).
     """
-    check_method(cfg, method)  # only the FEM side takes section tables, hub radius, tip mass yet
+    check_method(cfg, method)  # what a side cannot take yet is refused, not silently dropped
     if method == "fem":
         from h9.structure.assembly import linear_system as build
     elif method == "mbs":
         from h9.mbs.assembly import linear_system as build
     elif method == "fembs":
-        if cfg.aero is not None:  # not a silent vacuum answer
-            raise ConfigError("the FEMBS side has no aerodynamics yet; use --method fem or mbs", file=cfg.source,
-                              key="aero")
         from h9.fembs.assembly import linear_system as build
     else:
         raise ValueError(f"unknown method {method!r}; use one of {METHODS}")

@@ -920,10 +920,14 @@ def check_speeds(cfg: ModelConfig, speeds_hz: Sequence[float], flag: str = "--sp
 
 
 def check_method(cfg: ModelConfig, method: str) -> None:
-    """A ConfigError unless the model side ``method`` can build these blades: only the FEM side (``fem``)
-    takes section tables, a hub radius and tip masses yet; the others would silently use the rectangle."""
+    """A ConfigError unless the model side ``method`` can build this model: only the FEM side (``fem``) takes
+    section tables, a hub radius and tip masses yet (the others would silently use the rectangle), and the FEMBS
+    side has no aerodynamics (it would silently answer in vacuum)."""
     if method == "fem":
         return
+    if method == "fembs" and cfg.aero is not None:
+        raise ConfigError("the FEMBS side has no aerodynamics yet; use --method fem or mbs", file=cfg.source,
+                          key="aero")
     for b in cfg.blades:
         extras = [k for k, on in (("blade.section", b.tabulated), ("blade.hub_radius_m", b.hub_radius_m > 0),
                                   ("blade.tip_mass_kg", b.tip_mass_kg > 0)) if on]
