@@ -32,6 +32,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from frozen_vs_exact import FREE_BODY_HZ, GROWTH_TOL  # noqa: E402
 
 from h9 import config  # noqa: E402
 from h9.analysis import analyse, stability  # noqa: E402
@@ -41,10 +42,6 @@ from h9.linear import LinearSystem  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "results" / "stability"
-GROWTH_TOL = 0.01
-"""1/s: a mode counts as unstable above this growth rate (doubling in under 70 s; as frozen_vs_exact.py)."""
-FREE_BODY_HZ = 0.2
-"""Modes below this (the H9's free-body modes on their tiny springs) are left out, as in frozen_vs_exact.py."""
 
 GR_DAMPERS = (0, 1000, 2000, 3000, 4000, 6000, 8000, 10000, 12500, 15000, 20000, 25000, 30000, 40000)
 """N m s/rad, the ground-resonance model's lag dampers."""
