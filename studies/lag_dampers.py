@@ -275,14 +275,16 @@ def reduction_check(speed_hz: float = 6.0, damper: float = 20000.0) -> None:
              "| R | all in: max Re lambda (1/s) | frequency (Hz) | one out: max Re lambda (1/s) | frequency (Hz) | "
              "one-out Floquet (s) |", "|---|---|---|---|---|---|"]
     z = 0.0  # without suspension damping the rotor is unstable at 6 Hz, both all in and one out: a growth to converge
-    full = least_stable(linear_system(h9_config(damper, False, z), speed_hz), "mbc")
+    all_in = linear_system(h9_config(damper, False, z), speed_hz)
+    one_out = linear_system(h9_config(damper, True, z), speed_hz)
+    full = least_stable(all_in, "mbc")
     for r in (2, 4, 6, 8, 10):
-        a = least_stable(reduce(linear_system(h9_config(damper, False, z), speed_hz), r), "mbc")
+        a = least_stable(reduce(all_in, r), "mbc")
         if r > 6:  # Floquet with more blade modes costs minutes a point (floquet.analyse refuses it)
             lines.append(f"| {r} | {a[0]:.5f} | {a[1]:.4f} | - | - | - |")
             continue
         t = time.perf_counter()
-        o = least_stable(reduce(linear_system(h9_config(damper, True, z), speed_hz), r), "floquet")
+        o = least_stable(reduce(one_out, r), "floquet")
         lines.append(f"| {r} | {a[0]:.5f} | {a[1]:.4f} | {o[0]:.5f} | {o[1]:.4f} | {time.perf_counter() - t:.1f} |")
     lines.append(f"| full | {full[0]:.5f} | {full[1]:.4f} | - | - | - |")
     (OUT / "lag_dampers_h9_reduction.md").write_text("\n".join(lines) + "\n")
